@@ -1,0 +1,50 @@
+"""Outputs appear complete or not at all.
+
+Every file the sandbox writes goes to a temporary name beside its final name and is
+moved into place (an atomic rename on one filesystem) only once it is complete. An
+error or Ctrl-C on the way removes the temporary file and leaves any earlier file
+under the final name untouched.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+
+@contextlib.contextmanager
+def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
+    """Yield a temporary path to write; on success rename it to `final`.
+
+    The temporary name keeps `final`'s suffix, so tools that pick a format from the
+    extension (ffmpeg, OpenCV) still do the right thing.
+
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> with atomic_path(d / "a.txt") as tmp:
+    ...     _ = tmp.write_text("hello")
+    >>> (d / "a.txt").read_text(), sorted(p.name for p in d.iterdir())
+    ('hello', ['a.txt'])
+    """
+    final = Path(final)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(prefix=f".{final.stem}.", suffix=f".partial{final.suffix}", dir=final.parent)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        os.replace(tmp, final)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
+        raise
+
+
+def write_text_atomic(final: str | os.PathLike[str], text: str) -> Path:
+    """Write `text` to `final` through a temporary file; return the final path."""
+    with atomic_path(final) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return Path(final)

@@ -1,0 +1,289 @@
+"""Validated run configuration: what a scenario file becomes before anything runs.
+
+Every quantity here is SI (metres, seconds, kilograms, radians, newtons) and in the
+field frame unless its name says otherwise. The scenario loader (`sandbox.scenario`)
+converts the file's units on the way in; outputs for a person convert back through
+`Units`. A notebook can build these directly::
+
+    >>> from sandbox.config import RobotConfig, ScenarioConfig, DriveCommand
+    >>> cfg = ScenarioConfig(commands=(DriveCommand(forward=1.0, duration=2.0),))
+    >>> round(cfg.end_time, 6)
+    2.0
+    >>> RobotConfig().wheel_positions[0]    # lf at (+b, +l) in the robot frame
+    (0.168, 0.168)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from dataclasses import field as dc_field
+from typing import Literal
+
+from kinematics import Pose
+
+INCH = 0.0254
+
+LENGTH_UNITS: dict[str, float] = {"in": INCH, "ft": 12 * INCH, "m": 1.0, "cm": 0.01, "mm": 0.001}
+"""Metres per unit for each length unit a scenario may use."""
+
+ANGLE_UNITS: dict[str, float] = {"deg": math.pi / 180.0, "rad": 1.0}
+"""Radians per unit for each angle unit a scenario may use."""
+
+WHEEL_NAMES = ("lf", "lb", "rb", "rf")
+"""The lecture's wheel order, used everywhere: left-front, left-back, right-back, right-front."""
+
+LAYERS = ("field", "robot", "axes", "camera", "points", "vectors", "forces", "trail", "odometry", "hud")
+"""Renderer layers, in drawing order. `[render] layers` picks a subset."""
+
+
+@dataclass(frozen=True, slots=True)
+class Units:
+    """The units a scenario is written in, and everything written back for a person."""
+
+    length: str = "in"
+    angle: str = "deg"
+
+    @property
+    def metres_per_length(self) -> float:
+        return LENGTH_UNITS[self.length]
+
+    @property
+    def radians_per_angle(self) -> float:
+        return ANGLE_UNITS[self.angle]
+
+    def length_to_si(self, value):
+        return value * self.metres_per_length
+
+    def length_from_si(self, value):
+        return value / self.metres_per_length
+
+    def angle_to_si(self, value):
+        return value * self.radians_per_angle
+
+    def angle_from_si(self, value):
+        return value / self.radians_per_angle
+
+
+@dataclass(frozen=True, slots=True)
+class Obstacle:
+    """A box, circle or polygon on the field; static, or movable with a mass.
+
+    The obstacle's own frame sits at (x, y) with `heading`; `width` runs along its x
+    axis and `height` along its y axis. Polygon `points` are vertices in that frame.
+    """
+
+    shape: Literal["box", "circle", "polygon"] = "box"
+    x: float = 0.0
+    y: float = 0.0
+    heading: float = 0.0
+    width: float = 0.0
+    height: float = 0.0
+    radius: float = 0.0
+    points: tuple[tuple[float, float], ...] = ()
+    movable: bool = False
+    mass: float = 0.5
+    floor_friction: float = 0.4
+    """Coulomb friction coefficient between a movable element and the floor."""
+    name: str = ""
+
+
+@dataclass(frozen=True, slots=True)
+class FieldConfig:
+    """A square field centred on the field-frame origin."""
+
+    size: float = 144 * INCH
+    walls: bool = True
+    wall_thickness: float = 2 * INCH
+    obstacles: tuple[Obstacle, ...] = ()
+
+    @property
+    def half_size(self) -> float:
+        return self.size / 2.0
+
+
+@dataclass(frozen=True, slots=True)
+class MotorConfig:
+    """A brushed DC motor with its gearbox, as seen at the wheel shaft.
+
+    The torque-speed line runs from `stall_torque` at rest to zero at the free speed;
+    current runs from `stall_current` at stall to `free_current` at free speed.
+    """
+
+    name: str = "gobilda-5203-312"
+    free_speed_rpm: float = 312.0
+    stall_torque: float = 2.38
+    stall_current: float = 9.2
+    free_current: float = 0.25
+    voltage: float = 12.0
+
+    @property
+    def free_speed(self) -> float:
+        """Free speed in rad/s at the wheel shaft."""
+        return self.free_speed_rpm * 2.0 * math.pi / 60.0
+
+
+@dataclass(frozen=True, slots=True)
+class CameraConfig:
+    """A camera fixed to the robot: mount pose in the robot frame and horizontal field of view."""
+
+    x: float = 0.0
+    y: float = 0.0
+    heading: float = 0.0
+    fov: float = math.radians(70.0)
+    range: float = 144 * INCH
+
+
+@dataclass(frozen=True, slots=True)
+class RobotConfig:
+    """A mecanum robot: chassis, wheel geometry, traction and motors.
+
+    Wheels sit at (+-b, +-l) in the robot frame with b = `half_wheelbase` (along x) and
+    l = `half_track` (along y).
+    """
+
+    name: str = "strafer"
+    mass: float = 13.0
+    length: float = 18 * INCH
+    width: float = 18 * INCH
+    wheel_radius: float = 0.048
+    half_track: float = 0.168
+    half_wheelbase: float = 0.168
+    friction: float = 0.9
+    """Tyre-floor friction coefficient mu; each wheel's force is capped at mu * m * g / 4."""
+    zero_power: Literal["brake", "float"] = "brake"
+    motor: MotorConfig = dc_field(default_factory=MotorConfig)
+    start: Pose = dc_field(default_factory=lambda: Pose(0.0, 0.0, 0.0))
+    camera: CameraConfig | None = None
+
+    @property
+    def wheel_positions(self) -> tuple[tuple[float, float], ...]:
+        """Wheel contact points in the robot frame, in the order lf, lb, rb, rf."""
+        b, l = self.half_wheelbase, self.half_track
+        return ((b, l), (-b, l), (-b, -l), (b, -l))
+
+
+@dataclass(frozen=True, slots=True)
+class TrackedPoint:
+    """A named field point, followed in the robot (and camera) frame every control tick."""
+
+    name: str
+    x: float
+    y: float
+
+
+@dataclass(frozen=True, slots=True)
+class PowerCommand:
+    """Raw motor powers in [-1, 1] for lf, lb, rb, rf, held for `duration` seconds."""
+
+    powers: tuple[float, float, float, float]
+    duration: float
+
+
+@dataclass(frozen=True, slots=True)
+class DriveCommand:
+    """Gamepad-style drive in [-1, 1], mixed through the inverse kinematics and desaturated.
+
+    With `frame="field"`, forward is field +x and strafe field +y whatever the heading.
+    """
+
+    forward: float = 0.0
+    strafe: float = 0.0
+    turn: float = 0.0
+    frame: Literal["robot", "field"] = "robot"
+    duration: float = 1.0
+
+
+@dataclass(frozen=True, slots=True)
+class GotoCommand:
+    """Drive to a field pose with feedback; ends within tolerance or at `timeout` seconds."""
+
+    x: float
+    y: float
+    heading: float
+    timeout: float = 5.0
+    position_tolerance: float = 0.5 * INCH
+    heading_tolerance: float = math.radians(2.0)
+
+
+@dataclass(frozen=True, slots=True)
+class WaitCommand:
+    """Zero power (brake or float, as the robot says) for `duration` seconds."""
+
+    duration: float
+
+
+Command = PowerCommand | DriveCommand | GotoCommand | WaitCommand
+
+
+@dataclass(frozen=True, slots=True)
+class SimConfig:
+    """Fixed-step rates. Physics and control tick at different rates; both fixed."""
+
+    physics_hz: float = 240.0
+    control_hz: float = 50.0
+
+
+@dataclass(frozen=True, slots=True)
+class RenderConfig:
+    """What to draw and export. The field is a square `height` = round(width * 9 / 16) px
+    tall; the rest of the width is the HUD panel."""
+
+    width: int = 1280
+    fps: float = 30.0
+    layers: tuple[str, ...] = LAYERS
+    snapshots: tuple[float | Literal["end"], ...] = ("end",)
+    gif: bool = False
+
+    @property
+    def height(self) -> int:
+        return int(round(self.width * 9 / 16))
+
+
+@dataclass(frozen=True, slots=True)
+class Expectation:
+    """What the trajectory must show at time `at` ("end" or seconds).
+
+    `targets` maps a quantity to its expected SI value: "x", "y", "heading", "vx",
+    "vy", "omega", or "<point>_robot_x" / "<point>_robot_y" for a tracked point.
+    Lengths and speeds are held to `position` tolerance (m, m/s), angles and rates
+    to `heading` tolerance (rad, rad/s).
+    """
+
+    at: float | Literal["end"] = "end"
+    targets: tuple[tuple[str, float], ...] = ()
+    position: float = 1.0 * INCH
+    heading: float = math.radians(2.0)
+
+
+@dataclass(frozen=True, slots=True)
+class ScenarioConfig:
+    """One run: field, robot, tracked points, command timeline, rendering, expectations."""
+
+    name: str = "untitled"
+    description: str = ""
+    source: str = "<memory>"
+    """Where the scenario came from (a path, or "<memory>"), for error messages and reports."""
+    duration: float | None = None
+    """Seconds to simulate; None runs to the end of the command timeline."""
+    seed: int = 0
+    units: Units = dc_field(default_factory=Units)
+    sim: SimConfig = dc_field(default_factory=SimConfig)
+    field: FieldConfig = dc_field(default_factory=FieldConfig)
+    robot: RobotConfig = dc_field(default_factory=RobotConfig)
+    points: tuple[TrackedPoint, ...] = ()
+    commands: tuple[Command, ...] = ()
+    render: RenderConfig = dc_field(default_factory=RenderConfig)
+    expect: tuple[Expectation, ...] = ()
+
+    @property
+    def timeline_end(self) -> float:
+        """End of the command timeline in seconds (a goto counts its full timeout)."""
+        return float(sum(c.timeout if isinstance(c, GotoCommand) else c.duration for c in self.commands))
+
+    @property
+    def end_time(self) -> float:
+        """The longest the run can last: `duration`, or the whole timeline. With no
+        `duration` the simulation stops when the last command finishes, which may be
+        earlier when a goto reaches its tolerance."""
+        return self.timeline_end if self.duration is None else float(self.duration)
