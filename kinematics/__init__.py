@@ -1,0 +1,47 @@
+"""The lecture's maths: frames, transforms, pose/twist/state, mecanum kinematics, odometry.
+
+Pure numpy; nothing here knows about physics, rendering or scenario files.
+
+>>> import math
+>>> from kinematics import Pose
+>>> Pose(24, 36, math.radians(90)).robot_from_field() @ [-48, 24]
+array([-12.,  72.])
+"""
+
+from kinematics.mecanum import WHEEL_NAMES, MecanumKinematics, WheelSpeeds
+from kinematics.odometry import MecanumOdometry, euler_step, exp_step
+from kinematics.state import Pose, State, Twist
+from kinematics.transforms import (
+    Transform,
+    apply_homogeneous,
+    field_from_camera,
+    field_to_camera,
+    field_to_robot,
+    homogeneous,
+    robot_from_camera,
+    robot_to_field,
+    rotation_matrix,
+    wrap_angle,
+)
+
+__all__ = [
+    "WHEEL_NAMES",
+    "MecanumKinematics",
+    "MecanumOdometry",
+    "Pose",
+    "State",
+    "Transform",
+    "Twist",
+    "WheelSpeeds",
+    "apply_homogeneous",
+    "euler_step",
+    "exp_step",
+    "field_from_camera",
+    "field_to_camera",
+    "field_to_robot",
+    "homogeneous",
+    "robot_from_camera",
+    "robot_to_field",
+    "rotation_matrix",
+    "wrap_angle",
+]

@@ -1,0 +1,255 @@
+"""Pose, twist and state: the lecture's q, xi and x = [x y theta vx vy omega].
+
+A pose lives in the field frame; a twist is a body-frame (robot-frame) velocity. The two
+meet in the SE(2) exponential: :meth:`Pose.exp` moves a pose along a twist held constant
+for ``dt``, which is exactly what a robot driving with constant wheel speeds does.
+
+>>> import math
+>>> start = Pose(0, 0, 0)
+>>> quarter = start.exp(Twist(vx=math.pi / 2, vy=0, omega=math.pi / 2), dt=1.0)
+>>> quarter
+Pose(x=1, y=1, θ=90°)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from kinematics import _validate
+from kinematics.transforms import Transform, _degrees_text, cos_sin, wrap_angle
+
+__all__ = ["Pose", "State", "Twist"]
+
+# Below this |omega * dt| the exponential and its inverse switch from the closed forms to
+# their Taylor series. The closed forms used here (half-angle sines) stay accurate right
+# down to it, and the series truncation error at it is ~1e-24, so the two branches agree
+# to the last bit and the switch is invisible.
+_SERIES_BELOW = 1e-3
+
+
+def _exp_coefficients(angle: float) -> tuple[float, float]:
+    """``(sin(a)/a, (1 - cos(a))/a)``: the SE(2) exponential's translation coefficients."""
+    if abs(angle) < _SERIES_BELOW:
+        a2 = angle * angle
+        return (
+            1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)),
+            angle / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0))),
+        )
+    half_sin = cos_sin(angle / 2.0)[1]
+    # 1 - cos(a) = 2 sin^2(a/2) avoids the cancellation of the textbook form at small a.
+    return cos_sin(angle)[1] / angle, 2.0 * half_sin * half_sin / angle
+
+
+def _log_coefficient(angle: float) -> float:
+    """``(a/2) cot(a/2)``, the diagonal of the inverse of the exponential's V matrix."""
+    if abs(angle) < _SERIES_BELOW:
+        a2 = angle * angle
+        return 1.0 - a2 / 12.0 - a2 * a2 / 720.0 - a2 * a2 * a2 / 30240.0
+    half = angle / 2.0
+    c, s = cos_sin(half)
+    return half * c / s
+
+
+@dataclass(frozen=True, slots=True)
+class Twist:
+    """A body-frame velocity xi = (vx, vy, omega).
+
+    Attributes
+    ----------
+    vx, vy : float
+        Velocity along the robot's +x (forward) and +y (left), length unit per second.
+    omega : float
+        Counter-clockwise turn rate, rad/s.
+
+    Multiplying by a time gives the body displacement over it, itself a ``Twist``:
+
+    >>> Twist(1.0, 0.5, 0.25) * 2
+    Twist(vx=2, vy=1, ω=0.5 rad/s)
+    """
+
+    vx: float = 0.0
+    vy: float = 0.0
+    omega: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("vx", "vy", "omega"):
+            object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
+
+    @classmethod
+    def from_vector(cls, xi: Any) -> Twist:
+        """From the lecture's xi = [vx, vy, omega], shape (3,)."""
+        v = _validate.vector(xi, 3, "xi")
+        return cls(v[0], v[1], v[2])
+
+    def as_vector(self) -> np.ndarray:
+        """xi = [vx, vy, omega], shape (3,)."""
+        return np.array([self.vx, self.vy, self.omega])
+
+    def __mul__(self, factor: Any) -> Twist:
+        k = _validate.finite_float(factor, "factor")
+        return Twist(self.vx * k, self.vy * k, self.omega * k)
+
+    __rmul__ = __mul__
+
+    def __neg__(self) -> Twist:
+        return Twist(-self.vx, -self.vy, -self.omega)
+
+    def __repr__(self) -> str:
+        return f"Twist(vx={self.vx:.6g}, vy={self.vy:.6g}, ω={self.omega:.6g} rad/s)"
+
+
+@dataclass(frozen=True, slots=True)
+class Pose:
+    """The robot's position and heading in the field frame, q = (x, y, theta).
+
+    Attributes
+    ----------
+    x, y : float
+        Position of the robot frame's origin in field coordinates.
+    theta : float
+        Heading in radians, counter-clockwise from the field's +x. Kept as given (not
+        wrapped) so integrated headings stay continuous; methods that compare headings
+        wrap where they must.
+
+    >>> Pose(24, 36, math.radians(90)).robot_from_field() @ [-48, 24]
+    array([-12.,  72.])
+    """
+
+    x: float = 0.0
+    y: float = 0.0
+    theta: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("x", "y", "theta"):
+            object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
+
+    @classmethod
+    def from_vector(cls, q: Any) -> Pose:
+        """From the lecture's q = [x, y, theta], shape (3,)."""
+        v = _validate.vector(q, 3, "q")
+        return cls(v[0], v[1], v[2])
+
+    @classmethod
+    def from_transform(cls, transform: Transform) -> Pose:
+        """The pose a ``field_from_robot`` transform describes."""
+        if not isinstance(transform, Transform):
+            raise ValueError(f"transform must be a Transform, got {type(transform).__name__}")
+        return cls(transform.x, transform.y, transform.theta)
+
+    def as_vector(self) -> np.ndarray:
+        """q = [x, y, theta], shape (3,)."""
+        return np.array([self.x, self.y, self.theta])
+
+    @property
+    def translation(self) -> np.ndarray:
+        """(x, y), shape (2,)."""
+        return np.array([self.x, self.y])
+
+    def field_from_robot(self) -> Transform:
+        """The lecture's T_{r->f}: maps robot-frame points to field-frame points."""
+        return Transform(self.x, self.y, self.theta)
+
+    def robot_from_field(self) -> Transform:
+        """The lecture's T_{f->r}, the inverse of :meth:`field_from_robot`."""
+        return self.field_from_robot().inverse()
+
+    def relative_to(self, other: Pose) -> Pose:
+        """This pose seen from ``other``'s frame: ``other.robot_from_field @ self.field_from_robot``.
+
+        The heading comes out wrapped into (-pi, pi].
+
+        >>> Pose(2, 1, math.radians(90)).relative_to(Pose(1, 1, math.radians(90)))
+        Pose(x=0, y=-1, θ=0°)
+        """
+        if not isinstance(other, Pose):
+            raise ValueError(f"other must be a Pose, got {type(other).__name__}")
+        return Pose.from_transform(other.robot_from_field() @ self.field_from_robot())
+
+    def transform_by(self, robot_from_new: Transform) -> Pose:
+        """The pose of a frame given relative to this one: ``field_from_robot @ robot_from_new``."""
+        return Pose.from_transform(self.field_from_robot() @ robot_from_new)
+
+    def exp(self, twist: Twist, dt: float = 1.0) -> Pose:
+        """Move along a body twist held constant for ``dt``: the SE(2) exponential.
+
+        With a = omega * dt, the body-frame displacement is
+        ``[[sin a / a, -(1 - cos a) / a], [(1 - cos a) / a, sin a / a]] @ (vx, vy) * dt``
+        and the heading grows by a. This is exact for constant wheel speeds, and
+        smooth as omega -> 0, where it becomes the straight line ``(vx, vy) * dt``.
+
+        The heading is not wrapped, so a spinning robot's theta keeps counting turns.
+
+        >>> Pose(0, 0, 0).exp(Twist(1, 0, 0), dt=2)
+        Pose(x=2, y=0, θ=0°)
+        >>> Pose(0, 0, 0).exp(Twist(math.pi, 0, math.pi), dt=1)
+        Pose(x=0, y=2, θ=180°)
+        """
+        if not isinstance(twist, Twist):
+            raise ValueError(f"twist must be a Twist, got {type(twist).__name__}")
+        dt = _validate.finite_float(dt, "dt")
+        dx, dy, angle = twist.vx * dt, twist.vy * dt, twist.omega * dt
+        a, b = _exp_coefficients(angle)
+        step_x = a * dx - b * dy
+        step_y = b * dx + a * dy
+        c, s = cos_sin(self.theta)
+        return Pose(
+            self.x + c * step_x - s * step_y,
+            self.y + s * step_x + c * step_y,
+            self.theta + angle,
+        )
+
+    def log(self, dt: float = 1.0) -> Twist:
+        """The body twist that, held for ``dt`` from the origin, ends on this pose.
+
+        The inverse of :meth:`exp` from ``Pose(0, 0, 0)``. It is the principal logarithm:
+        the heading is first wrapped into (-pi, pi], so the twist takes the shorter turn.
+        For the twist between two poses use ``end.relative_to(start).log(dt)``.
+
+        >>> Pose(0, 2, math.pi).log()
+        Twist(vx=3.14159, vy=0, ω=3.14159 rad/s)
+        """
+        dt = _validate.positive_float(dt, "dt")
+        angle = wrap_angle(self.theta)
+        h = _log_coefficient(angle)
+        half = angle / 2.0
+        dx = h * self.x + half * self.y
+        dy = -half * self.x + h * self.y
+        return Twist(dx / dt, dy / dt, angle / dt)
+
+    def __repr__(self) -> str:
+        return f"Pose(x={self.x:.6g}, y={self.y:.6g}, θ={_degrees_text(self.theta)})"
+
+
+@dataclass(frozen=True, slots=True)
+class State:
+    """The lecture's state x = [q; xi]: a field-frame pose and a body-frame twist.
+
+    >>> State(Pose(1, 2, 0), Twist(0.5, 0, 0)).as_vector()
+    array([1. , 2. , 0. , 0.5, 0. , 0. ])
+    """
+
+    pose: Pose = Pose()
+    twist: Twist = Twist()
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.pose, Pose):
+            raise ValueError(f"pose must be a Pose, got {type(self.pose).__name__}")
+        if not isinstance(self.twist, Twist):
+            raise ValueError(f"twist must be a Twist, got {type(self.twist).__name__}")
+
+    @classmethod
+    def from_vector(cls, x: Any) -> State:
+        """From x = [x, y, theta, vx, vy, omega], shape (6,)."""
+        v = _validate.vector(x, 6, "x")
+        return cls(Pose.from_vector(v[:3]), Twist.from_vector(v[3:]))
+
+    def as_vector(self) -> np.ndarray:
+        """x = [x, y, theta, vx, vy, omega], shape (6,)."""
+        return np.concatenate([self.pose.as_vector(), self.twist.as_vector()])
+
+    def __repr__(self) -> str:
+        return f"State({self.pose!r}, {self.twist!r})"

@@ -1,0 +1,342 @@
+"""Rotations and rigid transforms in the plane: the lecture's R(theta) and T matrices.
+
+Naming follows ``dest_from_src``: ``field_from_robot`` maps robot-frame coordinates to
+field-frame coordinates, so chains cancel when read left to right::
+
+    field_from_camera = field_from_robot @ robot_from_camera
+    p_field = field_from_robot @ p_robot
+
+The lecture's worked example (robot at (24, 36) heading 90 deg, p_field = (-48, 24)):
+
+>>> import math
+>>> field_from_robot = Transform.from_pose(24, 36, math.radians(90))
+>>> field_from_robot.inverse() @ [-48, 24]
+array([-12.,  72.])
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from kinematics import _validate
+
+__all__ = [
+    "Transform",
+    "apply_homogeneous",
+    "field_from_camera",
+    "field_to_camera",
+    "field_to_robot",
+    "homogeneous",
+    "robot_from_camera",
+    "robot_to_field",
+    "rotation_matrix",
+    "wrap_angle",
+]
+
+_QUARTER_TURN = math.pi / 2.0
+_TWO_PI = 2.0 * math.pi
+
+
+def cos_sin(theta: float) -> tuple[float, float]:
+    """``(cos(theta), sin(theta))``, exact at whole quarter turns.
+
+    ``math.cos(math.pi / 2)`` is 6.1e-17, not 0, so a robot turned 90 degrees would map
+    integer points to 71.99999999999999. Snapping the float multiples of pi/2 keeps the
+    lecture's examples exact and quarter-turn rotations exactly orthogonal; every other
+    angle goes straight to the libm functions.
+
+    >>> cos_sin(math.pi / 2)
+    (0.0, 1.0)
+    """
+    turns = theta / _QUARTER_TURN
+    k = round(turns)
+    if k * _QUARTER_TURN == theta:
+        return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[k % 4]
+    return math.cos(theta), math.sin(theta)
+
+
+def wrap_angle(theta: Any) -> Any:
+    """Wrap an angle (rad) into (-pi, pi]; a float in gives a float, an array an array.
+
+    >>> wrap_angle(3 * math.pi / 2) == -math.pi / 2
+    True
+    >>> wrap_angle(-math.pi) == math.pi
+    True
+    """
+    if np.ndim(theta) == 0:
+        value = _validate.finite_float(theta, "theta")
+        wrapped = math.remainder(value, _TWO_PI)  # in [-pi, pi], exact
+        return math.pi if wrapped <= -math.pi else wrapped
+    array = _validate.float_array(theta, "theta")
+    wrapped = np.remainder(array + math.pi, _TWO_PI) - math.pi  # [-pi, pi)
+    return np.where(wrapped <= -math.pi, wrapped + _TWO_PI, wrapped)
+
+
+def rotation_matrix(theta: float) -> np.ndarray:
+    """The 2x2 rotation R(theta) taking a rotated frame's axes into its parent's.
+
+    Parameters
+    ----------
+    theta : float
+        Counter-clockwise angle in radians.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2, 2)
+        ``[[cos, -sin], [sin, cos]]``, the lecture's R_{r->f} for a robot at heading theta.
+
+    >>> rotation_matrix(math.radians(90))
+    array([[ 0., -1.],
+           [ 1.,  0.]])
+    """
+    c, s = cos_sin(_validate.finite_float(theta, "theta"))
+    return np.array([[c, -s], [s, c]])
+
+
+def homogeneous(linear_2x2: Any, translation: Any) -> np.ndarray:
+    """Build the 3x3 homogeneous matrix ``[[A, t], [0, 0, 1]]``.
+
+    ``A`` need not be a rotation: the renderer builds its scaled and y-flipped
+    ``image_from_field`` this way.
+
+    Parameters
+    ----------
+    linear_2x2 : array_like, shape (2, 2)
+    translation : array_like, shape (2,)
+
+    >>> homogeneous([[2, 0], [0, -2]], [320, 240])
+    array([[  2.,   0., 320.],
+           [  0.,  -2., 240.],
+           [  0.,   0.,   1.]])
+    """
+    linear = _validate.matrix(linear_2x2, (2, 2), "linear_2x2")
+    offset = _validate.vector(translation, 2, "translation")
+    result = np.eye(3)
+    result[:2, :2] = linear
+    result[:2, 2] = offset
+    return result
+
+
+def apply_homogeneous(matrix_3x3: Any, points: Any) -> np.ndarray:
+    """Apply an affine 3x3 matrix to one point (2,) or a batch (N, 2); same shape out.
+
+    The homogeneous 1 is appended implicitly, as in the lecture. Only affine matrices
+    (last row ``[0, 0, 1]``) are accepted: a projective row would need a divide this
+    module has no use for.
+
+    >>> apply_homogeneous(homogeneous([[2, 0], [0, -2]], [320, 240]), [[0, 0], [10, 5]])
+    array([[320., 240.],
+           [340., 230.]])
+    """
+    m = _validate.matrix(matrix_3x3, (3, 3), "matrix_3x3")
+    if not np.array_equal(m[2], [0.0, 0.0, 1.0]):
+        raise ValueError(f"matrix_3x3 must be affine (last row [0, 0, 1]), got last row {m[2].tolist()}")
+    p = _validate.points(points, "points")
+    return p @ m[:2, :2].T + m[:2, 2]
+
+
+@dataclass(frozen=True, slots=True)
+class Transform:
+    """A rigid transform of the plane (an element of SE(2)): rotate by theta, then translate.
+
+    Read ``Transform`` values by their ``dest_from_src`` names. As a matrix it is
+    ``[[R(theta), t], [0, 0, 1]]`` with ``t = (x, y)``, the position of the source frame's
+    origin in the destination frame.
+
+    ``a @ b`` composes (apply ``b`` first), ``t @ points`` maps points of shape (2,) or
+    (N, 2), and ``t.inverse()`` swaps the two frames.
+
+    >>> field_from_robot = Transform.from_pose(1, 2, 0)
+    >>> field_from_robot @ [3, 4]
+    array([4., 6.])
+    """
+
+    x: float = 0.0
+    y: float = 0.0
+    theta: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("x", "y", "theta"):
+            object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
+
+    @classmethod
+    def from_pose(cls, x: float, y: float, theta: float) -> Transform:
+        """The transform whose destination sees the source frame at (x, y) with heading theta."""
+        return cls(x, y, theta)
+
+    @classmethod
+    def identity(cls) -> Transform:
+        return cls(0.0, 0.0, 0.0)
+
+    @classmethod
+    def from_matrix(cls, matrix_3x3: Any, tol: float = 1e-9) -> Transform:
+        """Read a rigid 3x3 homogeneous matrix back into a ``Transform``.
+
+        Raises ``ValueError`` if the matrix is not a rotation plus translation within ``tol``.
+
+        >>> Transform.from_matrix([[0, -1, 5], [1, 0, 6], [0, 0, 1]])
+        Transform(x=5, y=6, θ=90°)
+        """
+        m = _validate.matrix(matrix_3x3, (3, 3), "matrix_3x3")
+        rotation = m[:2, :2]
+        if (
+            not np.allclose(m[2], [0.0, 0.0, 1.0], rtol=0.0, atol=tol)
+            or not np.allclose(rotation.T @ rotation, np.eye(2), rtol=0.0, atol=tol)
+            or np.linalg.det(rotation) < 0.0
+        ):
+            raise ValueError(f"matrix_3x3 is not a rigid transform, got {m.tolist()}")
+        return cls(m[0, 2], m[1, 2], math.atan2(m[1, 0], m[0, 0]))
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """R(theta), shape (2, 2)."""
+        return rotation_matrix(self.theta)
+
+    @property
+    def translation(self) -> np.ndarray:
+        """The source origin in destination coordinates, shape (2,)."""
+        return np.array([self.x, self.y])
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """The 3x3 homogeneous matrix ``[[R, t], [0, 0, 1]]``."""
+        return homogeneous(self.rotation, self.translation)
+
+    def inverse(self) -> Transform:
+        """The transform the other way: ``[[R^T, -R^T t], [0, 0, 1]]``.
+
+        >>> Transform.from_pose(24, 36, 0).inverse()
+        Transform(x=-24, y=-36, θ=0°)
+        """
+        c, s = cos_sin(self.theta)
+        # -R^T t written out, so the result is exact when R is a quarter turn.
+        return Transform(-(c * self.x + s * self.y), s * self.x - c * self.y, -self.theta)
+
+    def compose(self, other: Transform) -> Transform:
+        """``self @ other``: apply ``other`` first, then ``self``.
+
+        The heading is the sum of the two, wrapped into (-pi, pi].
+        """
+        if not isinstance(other, Transform):
+            raise ValueError(f"can only compose with a Transform, got {type(other).__name__}")
+        c, s = cos_sin(self.theta)
+        return Transform(
+            self.x + c * other.x - s * other.y,
+            self.y + s * other.x + c * other.y,
+            wrap_angle(self.theta + other.theta),
+        )
+
+    def apply(self, points: Any) -> np.ndarray:
+        """Map points of shape (2,) or (N, 2) from the source frame to the destination frame."""
+        p = _validate.points(points, "points")
+        c, s = cos_sin(self.theta)
+        px, py = p[..., 0], p[..., 1]
+        return np.stack([c * px - s * py + self.x, s * px + c * py + self.y], axis=-1)
+
+    def __matmul__(self, other: Any) -> Any:
+        if isinstance(other, Transform):
+            return self.compose(other)
+        return self.apply(other)
+
+    def __repr__(self) -> str:
+        return (
+            f"Transform(x={self.x:.6g}, y={self.y:.6g}, "
+            f"θ={_degrees_text(self.theta)})"
+        )
+
+
+def _degrees_text(theta: float) -> str:
+    degrees = math.degrees(theta)
+    # Round away the float noise of radians() so 90 degrees reads as 90°, not 90.00000000000001°.
+    return f"{round(degrees, 9) + 0.0:.6g}°"
+
+
+def _pose_parts(pose: Any, name: str) -> tuple[float, float, float]:
+    """(x, y, theta) from a Pose-like object (attributes x, y, theta) or a (3,) vector."""
+    if all(hasattr(pose, attr) for attr in ("x", "y", "theta")):
+        return (
+            _validate.finite_float(pose.x, f"{name}.x"),
+            _validate.finite_float(pose.y, f"{name}.y"),
+            _validate.finite_float(pose.theta, f"{name}.theta"),
+        )
+    q = _validate.vector(pose, 3, name)
+    return float(q[0]), float(q[1]), float(q[2])
+
+
+def field_to_robot(pose: Any, points_field: Any) -> np.ndarray:
+    """Express field-frame points in the robot frame of a robot at ``pose``.
+
+    Parameters
+    ----------
+    pose : Pose or array_like, shape (3,)
+        The robot's (x, y, theta) in the field frame.
+    points_field : array_like, shape (2,) or (N, 2)
+        Points in field coordinates (same length unit as the pose).
+
+    Returns
+    -------
+    numpy.ndarray, same shape as ``points_field``
+        ``R(theta)^T (p_field - t)``.
+
+    The lecture's three examples (its -3.21 is -3.2154 cut short, not rounded):
+
+    >>> field_to_robot((24, 36, 0), [-48, 24])
+    array([-72., -12.])
+    >>> field_to_robot((0, 0, math.radians(60)), [-48, 24]).round(4)
+    array([-3.2154, 53.5692])
+    >>> field_to_robot((24, 36, math.radians(90)), [-48, 24])
+    array([-12.,  72.])
+    """
+    x, y, theta = _pose_parts(pose, "pose")
+    return Transform(x, y, theta).inverse().apply(_validate.points(points_field, "points_field"))
+
+
+def robot_to_field(pose: Any, points_robot: Any) -> np.ndarray:
+    """Express robot-frame points in the field frame: ``R(theta) p_robot + t``.
+
+    Shapes as :func:`field_to_robot`.
+
+    >>> robot_to_field((24, 36, math.radians(90)), [-12, 72])
+    array([-48.,  24.])
+    """
+    x, y, theta = _pose_parts(pose, "pose")
+    return Transform(x, y, theta).apply(_validate.points(points_robot, "points_robot"))
+
+
+def robot_from_camera(mount_pose: Any) -> Transform:
+    """The camera frame as a child of the robot frame.
+
+    Parameters
+    ----------
+    mount_pose : Pose or array_like, shape (3,)
+        The camera's (x, y, yaw) on the robot, in the robot frame; +x of the camera frame
+        is the optical axis.
+
+    >>> robot_from_camera((0.2, 0.0, math.radians(90))) @ [1.0, 0.0]
+    array([0.2, 1. ])
+    """
+    x, y, yaw = _pose_parts(mount_pose, "mount_pose")
+    return Transform(x, y, yaw)
+
+
+def field_from_camera(pose: Any, mount_pose: Any) -> Transform:
+    """``field_from_robot @ robot_from_camera`` for a robot at ``pose``."""
+    x, y, theta = _pose_parts(pose, "pose")
+    return Transform(x, y, theta) @ robot_from_camera(mount_pose)
+
+
+def field_to_camera(pose: Any, mount_pose: Any, points_field: Any) -> np.ndarray:
+    """Express field-frame points in the camera frame of a robot at ``pose``.
+
+    Shapes as :func:`field_to_robot`. A camera at the robot's centre facing left sees a
+    point 1 m ahead of the robot on its right:
+
+    >>> field_to_camera((0, 0, 0), (0, 0, math.radians(90)), [1, 0])
+    array([ 0., -1.])
+    """
+    camera_from_field = field_from_camera(pose, mount_pose).inverse()
+    return camera_from_field.apply(_validate.points(points_field, "points_field"))
