@@ -1,0 +1,108 @@
+"""pytest plugin: scenario files with `[[expect]]` blocks as test items, when asked.
+
+Installed as the ``sandbox_scenarios`` pytest11 entry point, it does nothing unless a
+run names scenario folders or files, either on the command line::
+
+    pytest --scenarios assets/scenarios
+
+or in the project's ini file (``sandbox_scenarios = assets/scenarios``, paths relative
+to the ini file). Each `.toml` under those paths that has `[[expect]]` blocks becomes
+one test item; a failure shows the expectation table in the scenario's units, and a
+file that does not validate shows its errors.
+
+Folders named with ``--scenarios`` are added to what pytest collects. Ini folders are
+added only when pytest was not given explicit paths, so ``pytest tests/foo.py`` still
+runs just that file.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import pytest
+
+_ROOTS = pytest.StashKey[tuple[Path, ...]]()
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    group = parser.getgroup("sandbox", "mecanum sandbox scenarios")
+    group.addoption(
+        "--scenarios",
+        action="append",
+        default=[],
+        metavar="PATH",
+        help="collect the scenario files (.toml with [[expect]]) in PATH as tests; may repeat",
+    )
+    parser.addini("sandbox_scenarios", type="paths", default=[], help="scenario files or folders to collect as tests")
+
+
+def _within(path: Path, root: Path) -> bool:
+    return path == root or root in path.parents
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    invocation = Path(config.invocation_params.dir)
+    cli = tuple((invocation / p).resolve() for p in config.getoption("scenarios") or ())
+    ini = tuple(Path(p).resolve() for p in config.getini("sandbox_scenarios") or ())
+    config.stash[_ROOTS] = cli + ini
+    if not cli and not ini:
+        return
+    explicit = config.args_source == pytest.Config.ArgsSource.ARGS
+    wanted = cli if explicit else cli + ini
+    have = [(invocation / a.split("::", 1)[0]).resolve() for a in config.args]
+    for root in wanted:
+        if not any(_within(root, h) for h in have):
+            config.args.append(str(root))
+            have.append(root)
+
+
+def pytest_collect_file(file_path: Path, parent: pytest.Collector):
+    roots = parent.config.stash.get(_ROOTS, ())
+    if not roots or file_path.suffix != ".toml":
+        return None
+    resolved = file_path.resolve()
+    if not any(_within(resolved, r) for r in roots):
+        return None
+    try:
+        data = tomllib.loads(file_path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return ScenarioFile.from_parent(parent, path=file_path)  # let the item report the problem
+    if "expect" not in data:
+        return None
+    return ScenarioFile.from_parent(parent, path=file_path)
+
+
+class ScenarioFile(pytest.File):
+    def collect(self):
+        yield ScenarioItem.from_parent(self, name=self.path.stem)
+
+
+class ScenarioFailed(Exception):
+    """A scenario ran but an expectation did not hold (or it did not validate)."""
+
+
+class ScenarioItem(pytest.Item):
+    def runtest(self) -> None:
+        from sandbox.expect import evaluate_expectations, format_table
+        from sandbox.scenario import ScenarioError, load_scenario
+        from sandbox.testing import simulate
+
+        try:
+            config = load_scenario(self.path)
+        except ScenarioError as err:
+            raise ScenarioFailed(f"scenario does not validate:\n{err}") from None
+        trajectory = simulate(config)
+        results = evaluate_expectations(trajectory)
+        failed = [r for r in results if not r.passed]
+        if failed:
+            table = format_table([(config.name, r) for r in results])
+            raise ScenarioFailed(f"{len(failed)} of {len(results)} expectations failed:\n{table}")
+
+    def repr_failure(self, excinfo, style=None):
+        if isinstance(excinfo.value, ScenarioFailed):
+            return f"{self.path.name}: {excinfo.value}"
+        return super().repr_failure(excinfo, style=style)
+
+    def reportinfo(self):
+        return self.path, None, f"scenario {self.name}"

@@ -1,0 +1,133 @@
+"""Helpers for tests that run scenarios: run one, then assert where it ended.
+
+Overrides are key paths, given either as keyword arguments with ``__`` between the
+parts (``robot__mass=10``, ``commands__0__duration=2``) or as one dict of dotted
+keys (``{"robot.mass": 10, "commands[0].duration": 2}``); both go through the same
+validation as `sandbox run --set`.
+
+    >>> from sandbox.testing import overrides_from_kwargs
+    >>> overrides_from_kwargs({"robot.start.x": 0}, robot__mass=10, commands__0__duration=2)
+    {'robot.start.x': 0, 'robot.mass': 10, 'commands[0].duration': 2}
+
+Errors read in the scenario's units::
+
+    AssertionError: final pose of "lecture-combined" is off:
+      x: expected 24 in, got 24.31 in (error +0.31, tolerance 0.25 in)
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from typing import Any
+
+from sandbox.config import ScenarioConfig, Units
+from sandbox.scenario import load_scenario
+from sandbox.trajectory import Trajectory
+
+__all__ = ["assert_expectations", "assert_pose_near", "overrides_from_kwargs", "run_scenario", "simulate"]
+
+
+def overrides_from_kwargs(overrides: Mapping[str, Any] | None = None, **kwargs: Any) -> dict[str, Any]:
+    """One dict of dotted key paths from a dict and ``a__b__0__c=value`` keywords."""
+    out = dict(overrides or {})
+    for key, value in kwargs.items():
+        path = ""
+        for part in key.split("__"):
+            if part.isdigit():
+                path += f"[{part}]"
+            else:
+                path = f"{path}.{part}" if path else part
+        out[path] = value
+    return out
+
+
+def simulate(config: ScenarioConfig) -> Trajectory:
+    """Run a validated config to its end and return the trajectory."""
+    from sandbox.simulation import Simulation
+
+    return Simulation(config).run()
+
+
+def run_scenario(
+    path_or_name: str | os.PathLike[str], overrides: Mapping[str, Any] | None = None, **kwargs: Any
+) -> Trajectory:
+    """Load (a path or a bundled name), validate, override and run a scenario headless.
+
+    Raises `sandbox.scenario.ScenarioError` on bad input, like the CLI.
+    """
+    config = load_scenario(path_or_name, overrides_from_kwargs(overrides, **kwargs) or None)
+    return simulate(config)
+
+
+def _num(x: float) -> str:
+    return f"{x:.4g}" if abs(x) >= 1e-3 or x == 0 else f"{x:.2e}"
+
+
+def assert_pose_near(
+    traj_or_pose: Any,
+    x: float | None = None,
+    y: float | None = None,
+    heading: float | None = None,
+    *,
+    tol: float | None = None,
+    heading_tol: float | None = None,
+    at: float | str = "end",
+    units: Units | None = None,
+) -> None:
+    """Assert a pose is within tolerance of the given x, y and heading (any may be omitted).
+
+    With a `Trajectory`, the pose is the one at `at` ("end" or seconds) and every
+    number (targets and tolerances) is in the scenario's units; `tol` defaults to
+    1 inch and `heading_tol` to 2 degrees, converted to those units.
+    With a `kinematics.Pose` (SI), numbers are SI unless `units` says otherwise.
+    Headings compare modulo a full turn.
+    """
+    name = "pose"
+    if isinstance(traj_or_pose, Trajectory):
+        traj = traj_or_pose
+        units = units or traj.config.units
+        time = float(traj.t[-1]) if at == "end" else float(at)
+        s = traj.sample(time)
+        pose_si = (float(s["x"]), float(s["y"]), float(s["heading"]))
+        name = f'pose of "{traj.config.name}" at ' + ("the end" if at == "end" else f"t = {time:g} s")
+    else:
+        p = traj_or_pose
+        pose_si = (float(p.x), float(p.y), float(p.theta))
+        units = units or Units("m", "rad")
+    if tol is None:
+        tol = units.length_from_si(0.0254)
+    if heading_tol is None:
+        heading_tol = units.angle_from_si(math.radians(2.0))
+    measured = (units.length_from_si(pose_si[0]), units.length_from_si(pose_si[1]), units.angle_from_si(pose_si[2]))
+    full_turn = units.angle_from_si(2 * math.pi)
+    lines = []
+    for label, want, got, tl, unit, angular in (
+        ("x", x, measured[0], tol, units.length, False),
+        ("y", y, measured[1], tol, units.length, False),
+        ("heading", heading, measured[2], heading_tol, units.angle, True),
+    ):
+        if want is None:
+            continue
+        err = got - want
+        if angular:
+            err = (err + full_turn / 2) % full_turn - full_turn / 2
+        if not abs(err) <= tl:
+            lines.append(
+                f"  {label}: expected {_num(want)} {unit}, got {_num(got)} {unit} "
+                f"(error {err:+.4g}, tolerance {_num(tl)} {unit})"
+            )
+    if lines:
+        raise AssertionError(f"{name} is off:\n" + "\n".join(lines))
+
+
+def assert_expectations(trajectory: Trajectory) -> None:
+    """Assert every `[[expect]]` of the trajectory's scenario holds; the message is the table."""
+    from sandbox.expect import evaluate_expectations, format_table
+
+    results = evaluate_expectations(trajectory)
+    failed = [r for r in results if not r.passed]
+    if failed:
+        table = format_table([(trajectory.config.name, r) for r in results])
+        raise AssertionError(f'{len(failed)} of {len(results)} expectations of "{trajectory.config.name}" failed:\n{table}')
