@@ -192,7 +192,7 @@ class MecanumKinematics:
         limit = _validate.positive_float(max_speed, "max_speed")
         peak = float(np.max(np.abs(u)))
         if peak > limit:
-            u = u * (limit / peak)
+            u = u * limit / peak
         return WheelSpeeds.from_array(u)
 
     @property
