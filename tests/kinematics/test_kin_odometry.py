@@ -70,9 +70,9 @@ def test_euler_misses_by_its_predicted_error(steps):
     assert end.theta == pytest.approx(math.pi / 2, abs=1e-12)
     error = complex(end.x - RADIUS, end.y - RADIUS)
     # z / (e^z - 1) has no z^3 term, so after two terms the remainder is
-    # R (1 + i) * d^4 / 720 + O(d^6).
+    # R (1 + i) * d^4 / 720 + O(d^6); even at d = pi/2 the later terms add under 7 %.
     d = (math.pi / 2) / steps
-    assert abs(error - (leading + second)) < 1.05 * RADIUS * math.sqrt(2) * d**4 / 720
+    assert abs(error - (leading + second)) < 1.1 * RADIUS * math.sqrt(2) * d**4 / 720
     if steps > 1:
         # The leading term alone explains the miss to within the d^2 term.
         assert abs(error - leading) < 1.1 * abs(second)
