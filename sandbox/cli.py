@@ -1,0 +1,447 @@
+"""The `sandbox` command (also `python -m sandbox`): a thin layer over the Python API.
+
+    sandbox run [SCENARIO] [--out DIR] [--no-video] [--set key.path=value ...] [--layers L1,L2] [--quiet]
+    sandbox check PATH... [--jobs N] [--update]
+    sandbox validate PATH...
+    sandbox list
+    sandbox bench [...]
+
+Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted.
+`main(argv)` returns the exit code instead of exiting, so tests and notebooks can call it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+import os
+import re
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from sandbox import __version__
+from sandbox.config import LAYERS, ScenarioConfig
+from sandbox.scenario import (
+    Problem,
+    ScenarioError,
+    bundled_scenarios,
+    load_scenario,
+    parse_set_option,
+)
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+DEFAULT_SCENARIO = "default"
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but usage errors leave through an exception `main` turns into exit 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(EXIT_USAGE)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="sandbox",
+        description="A 2D top-down rigid-body sandbox for FTC mecanum robots: run scenario files, "
+        "film them, and check where trajectories end.",
+        epilog="Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    run = sub.add_parser(
+        "run",
+        help="run one scenario and write its trajectory, summary, video and snapshots",
+        description="Run one scenario. Writes DIR/trajectory.csv and DIR/summary.json, and unless "
+        "--no-video also DIR/video.mp4 and PNG snapshots in DIR/snapshots/.",
+    )
+    run.add_argument(
+        "scenario",
+        nargs="?",
+        metavar="SCENARIO",
+        help=f"a scenario file, or the name of a bundled one (default: {DEFAULT_SCENARIO}; see `sandbox list`)",
+    )
+    run.add_argument("--out", metavar="DIR", help="output folder (default: out/<scenario name>)")
+    run.add_argument("--no-video", action="store_true", help="skip the MP4 and the PNG snapshots")
+    run.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key, e.g. robot.mass=10 or commands[0].duration=2; the value is read as "
+        "TOML, else as a string; may repeat",
+    )
+    run.add_argument("--layers", metavar="L1,L2", help=f"layers to draw, from: {','.join(LAYERS)}")
+    run.add_argument("--quiet", "-q", action="store_true", help="no progress bars or file list")
+    run.set_defaults(func=_cmd_run)
+
+    check = sub.add_parser(
+        "check",
+        help="run scenarios headless and check every [[expect]]",
+        description="Run scenario files (or every .toml in folders) headless, evaluate every [[expect]] "
+        "block and print a table. Exit 1 if any expectation fails.",
+    )
+    check.add_argument("paths", nargs="+", metavar="PATH", help="scenario files or folders")
+    check.add_argument("--jobs", "-j", type=int, default=1, metavar="N", help="run N scenarios in parallel processes")
+    check.add_argument(
+        "--update",
+        action="store_true",
+        help="write the measured values into the [[expect]] blocks (golden files), keeping the rest as written",
+    )
+    check.set_defaults(func=_cmd_check)
+
+    validate = sub.add_parser(
+        "validate", help="check scenario files without running them", description="Validate scenario files."
+    )
+    validate.add_argument("paths", nargs="+", metavar="PATH", help="scenario files or folders")
+    validate.set_defaults(func=_cmd_validate)
+
+    lst = sub.add_parser(
+        "list",
+        help="bundled scenarios, robot and motor presets",
+        description="List the bundled scenarios and the robot and motor presets, one line each.",
+    )
+    lst.set_defaults(func=_cmd_list)
+
+    bench = sub.add_parser(
+        "bench",
+        help="measure simulation and rendering speed (see `sandbox bench --help`)",
+        add_help=False,
+        description="Benchmarks; arguments go to sandbox.bench.",
+    )
+    bench.add_argument("rest", nargs=argparse.REMAINDER)
+    bench.set_defaults(func=_cmd_bench)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+    except SystemExit as exc:  # --help, --version, usage errors
+        return exc.code if isinstance(exc.code, int) else EXIT_USAGE
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_USAGE
+    try:
+        return int(args.func(args))
+    except ScenarioError as err:
+        print(err, file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("sandbox: interrupted; no partial output was kept", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+# ----------------------------------------------------------------------------- run
+
+
+def _layers_option(text: str) -> tuple[str, ...]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    problems = []
+    for name in names:
+        if name not in LAYERS:
+            close = difflib.get_close_matches(name, LAYERS, n=1, cutoff=0.6)
+            hint = f'did you mean "{close[0]}"? ' if close else ""
+            problems.append(Problem("--layers", "", f"unknown layer; {hint}known: {', '.join(LAYERS)} (got \"{name}\")"))
+    if not names:
+        problems.append(Problem("--layers", "", f"names no layer; pick from {', '.join(LAYERS)} (got \"{text}\")"))
+    if problems:
+        raise ScenarioError(problems)
+    return tuple(layer for layer in LAYERS if layer in names)
+
+
+def _safe_dir_name(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "scenario"
+
+
+def _fmt(x: float) -> str:
+    text = f"{x:.3f}".rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
+
+
+def format_final(config: ScenarioConfig, final: dict[str, float]) -> str:
+    u = config.units
+    return (
+        f"final pose at t = {_fmt(final['t'])} s: x = {_fmt(final['x'])} {u.length}, y = {_fmt(final['y'])} {u.length}, "
+        f"heading = {_fmt(final['heading'])} {u.angle}; twist: vx = {_fmt(final['vx'])} {u.length}/s, "
+        f"vy = {_fmt(final['vy'])} {u.length}/s, omega = {_fmt(final['omega'])} {u.angle}/s"
+    )
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from sandbox.atomic import atomic_path
+    from sandbox.expect import evaluate_expectations, final_state, format_table, write_summary
+    from sandbox.testing import simulate
+
+    overrides: dict[str, Any] = {}
+    problems: list[Problem] = []
+    for text in args.overrides:
+        try:
+            key, value = parse_set_option(text)
+        except ScenarioError as err:
+            problems.extend(err.problems)
+            continue
+        overrides[key] = value
+    layers = None
+    if args.layers is not None:
+        try:
+            layers = _layers_option(args.layers)
+        except ScenarioError as err:
+            problems.extend(err.problems)
+    try:
+        config = load_scenario(args.scenario or DEFAULT_SCENARIO, overrides or None)
+    except ScenarioError as err:
+        raise ScenarioError(list(err.problems) + problems) from None
+    if problems:
+        raise ScenarioError(problems)
+    if layers is not None:
+        config = replace(config, render=replace(config.render, layers=layers))
+
+    out = Path(args.out) if args.out else Path("out") / _safe_dir_name(config.name)
+    trajectory = simulate(config)
+    results = evaluate_expectations(trajectory)
+
+    written = []
+    with atomic_path(out / "trajectory.csv") as tmp:
+        trajectory.write_csv(tmp)
+    written.append(out / "trajectory.csv")
+    written.append(write_summary(out / "summary.json", trajectory, results))
+    if not args.no_video:
+        from sandbox import render
+
+        written.append(
+            render.export_video(trajectory, out / "video.mp4", layers=config.render.layers, progress=not args.quiet)
+        )
+        written.extend(render.write_snapshots(trajectory, out / "snapshots", layers=config.render.layers))
+        if config.render.gif and hasattr(render, "export_gif"):
+            written.append(render.export_gif(trajectory, out / "video.gif"))
+
+    print(f"{config.name}: {format_final(config, final_state(trajectory))}")
+    failed = [r for r in results if not r.passed]
+    if results and (failed or not args.quiet):
+        print(format_table([(config.name, r) for r in results]))
+    if results:
+        print(f"{len(results) - len(failed)} of {len(results)} expectations passed")
+    if not args.quiet:
+        for path in written:
+            print(f"wrote {path}")
+    return EXIT_FAILED if failed else EXIT_OK
+
+
+# ----------------------------------------------------------------------------- check / validate
+
+
+def scenario_files(paths: Sequence[str]) -> list[Path]:
+    """The scenario files named by `paths`: files as given, folders' .toml files (recursively, sorted)."""
+    files: list[Path] = []
+    problems = []
+    for text in paths:
+        path = Path(text)
+        if path.is_dir():
+            found = sorted(path.rglob("*.toml"))
+            if not found:
+                problems.append(Problem(text, "", "folder holds no .toml scenario files"))
+            files.extend(found)
+        elif path.is_file():
+            files.append(path)
+        else:
+            bundled = bundled_scenarios()
+            if text in bundled:
+                files.append(bundled[text])
+            else:
+                problems.append(Problem(text, "", "no such file or folder"))
+    if problems:
+        raise ScenarioError(problems)
+    seen: set[Path] = set()
+    unique = []
+    for f in files:
+        if f.resolve() not in seen:
+            seen.add(f.resolve())
+            unique.append(f)
+    return unique
+
+
+def _load_all(files: Sequence[Path]) -> list[ScenarioConfig]:
+    configs, problems = [], []
+    for path in files:
+        try:
+            configs.append(load_scenario(path))
+        except ScenarioError as err:
+            problems.extend(err.problems)
+    if problems:
+        raise ScenarioError(problems)
+    return configs
+
+
+@dataclass(frozen=True, slots=True)
+class _Checked:
+    path: str
+    name: str
+    results: tuple[Any, ...]
+    error: str | None
+
+
+def _check_one(path: str) -> _Checked:
+    """Load and run one scenario (in a worker process with --jobs)."""
+    from sandbox.expect import evaluate_expectations
+    from sandbox.testing import simulate
+
+    config = load_scenario(path)
+    try:
+        trajectory = simulate(config)
+        results = tuple(evaluate_expectations(trajectory))
+    except Exception as exc:  # a crash in one scenario is reported in its row, the rest still run
+        return _Checked(path, config.name, (), f"{type(exc).__name__}: {exc}")
+    return _Checked(path, config.name, results, None)
+
+
+def _run_all(files: Sequence[Path], jobs: int) -> list[_Checked]:
+    paths = [str(p) for p in files]
+    if jobs <= 1 or len(paths) <= 1:
+        return [_check_one(p) for p in paths]
+    from concurrent.futures import ProcessPoolExecutor
+
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(paths)))
+    try:
+        out = list(pool.map(_check_one, paths))
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+    return out
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from sandbox.expect import format_rows, format_table
+
+    if args.jobs < 1:
+        raise ScenarioError(Problem("--jobs", "", f"must be at least 1 (got {args.jobs})"))
+    files = scenario_files(args.paths)
+    _load_all(files)  # every file validates before anything runs
+    checked = _run_all(files, args.jobs)
+
+    rows = [(c.name, r) for c in checked for r in c.results]
+    if rows:
+        print(format_table(rows))
+    others = [
+        {"scenario": c.name, "status": c.error or "ran; no [[expect]] blocks"} for c in checked if c.error or not c.results
+    ]
+    if others:
+        print(format_rows(others, ("scenario", "status")))
+    n_fail = sum(not r.passed for _, r in rows)
+    n_err = sum(c.error is not None for c in checked)
+    print(
+        f"{len(checked)} scenarios, {len(rows)} expectations: {len(rows) - n_fail} passed, {n_fail} failed"
+        + (f", {n_err} scenarios crashed" if n_err else "")
+    )
+    if args.update:
+        for c in checked:
+            if c.results and update_expectations(c.path, c.results):
+                print(f"updated {c.path}")
+        return EXIT_FAILED if n_err else EXIT_OK
+    return EXIT_FAILED if n_fail or n_err else EXIT_OK
+
+
+def _rounded(value: float) -> float:
+    # 4 decimals: well below any sensible tolerance in in/ft/m/cm/mm and deg/rad.
+    v = round(float(value), 4)
+    return 0.0 if v == 0 else v
+
+
+def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) -> bool:
+    """Write measured values into a file's [[expect]] blocks, keeping everything else as written.
+
+    Angles are written as the expected value plus the wrapped error, so a golden heading
+    stays near the number the file had rather than jumping by whole turns. Returns
+    whether the file changed.
+    """
+    import tomlkit
+
+    from sandbox.atomic import write_text_atomic
+
+    path = Path(path)
+    text = path.read_text(encoding="utf-8")
+    doc = tomlkit.parse(text)
+    blocks = doc["expect"]
+    for r in results:
+        block = blocks[r.index]
+        old = block.get(r.key)
+        new = tomlkit.item(_rounded(r.expected + r.error))
+        trivia = getattr(old, "trivia", None)
+        if trivia is not None:
+            new.trivia.comment_ws = trivia.comment_ws
+            new.trivia.comment = trivia.comment
+        block[r.key] = new
+    out = tomlkit.dumps(doc)
+    if out == text:
+        return False
+    write_text_atomic(path, out)
+    return True
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    files = scenario_files(args.paths)
+    problems = []
+    for path in files:
+        try:
+            config = load_scenario(path)
+        except ScenarioError as err:
+            problems.extend(err.problems)
+            continue
+        print(
+            f"ok  {path}: {config.name}, {len(config.commands)} commands, up to {_fmt(config.end_time)} s, "
+            f"{sum(len(e.targets) for e in config.expect)} expectations"
+        )
+    if problems:
+        raise ScenarioError(problems)
+    return EXIT_OK
+
+
+# ----------------------------------------------------------------------------- list / bench
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    import tomllib
+
+    from sandbox.presets import describe_presets
+
+    rows = []
+    for name, path in bundled_scenarios().items():
+        try:
+            with path.open("rb") as fh:
+                description = str(tomllib.load(fh).get("description", ""))
+        except (OSError, tomllib.TOMLDecodeError) as exc:
+            description = f"(unreadable: {exc})"
+        rows.append(("scenario", name, description.strip().splitlines()[0] if description.strip() else ""))
+    for info in describe_presets():
+        rows.append((info[0], info[1], info[2]))
+    if not rows:
+        return EXIT_OK
+    w0 = max(len(r[0]) for r in rows)
+    w1 = max(len(r[1]) for r in rows)
+    for kind, name, description in rows:
+        print(f"{kind.ljust(w0)}  {name.ljust(w1)}  {description}".rstrip())
+    return EXIT_OK
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from sandbox import bench
+
+    try:
+        return int(bench.main(list(args.rest)) or 0)
+    except SystemExit as exc:
+        return exc.code if isinstance(exc.code, int) else EXIT_USAGE
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
