@@ -89,6 +89,35 @@ class Twist:
         """xi = [vx, vy, omega], shape (3,)."""
         return np.array([self.vx, self.vy, self.omega])
 
+    @classmethod
+    def from_field_velocity(cls, velocity_field: Any, omega: float, theta: float) -> Twist:
+        """The body twist of a robot at heading ``theta`` moving at ``velocity_field``.
+
+        Parameters
+        ----------
+        velocity_field : array_like, shape (2,)
+            Velocity of the robot's origin in field coordinates (length unit per second).
+        omega : float
+            Turn rate, rad/s (the same in both frames in the plane).
+        theta : float
+            Heading, rad.
+
+        >>> Twist.from_field_velocity([0, 2], omega=0.5, theta=math.pi / 2)
+        Twist(vx=2, vy=0, ω=0.5 rad/s)
+        """
+        v = _validate.vector(velocity_field, 2, "velocity_field")
+        c, s = cos_sin(_validate.finite_float(theta, "theta"))
+        return cls(c * v[0] + s * v[1], -s * v[0] + c * v[1], omega)
+
+    def field_velocity(self, theta: float) -> np.ndarray:
+        """(vx, vy) rotated into the field frame for a robot at heading ``theta``; shape (2,).
+
+        >>> Twist(2, 0, 0).field_velocity(math.pi / 2)
+        array([0., 2.])
+        """
+        c, s = cos_sin(_validate.finite_float(theta, "theta"))
+        return np.array([c * self.vx - s * self.vy, s * self.vx + c * self.vy])
+
     def __mul__(self, factor: Any) -> Twist:
         k = _validate.finite_float(factor, "factor")
         return Twist(self.vx * k, self.vy * k, self.omega * k)

@@ -6,7 +6,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from kinematics import Pose, State, Transform, Twist, wrap_angle
+from kinematics import Pose, State, Transform, Twist, rotation_matrix, wrap_angle
 
 
 def random_pose(rng, spread=3.0):
@@ -54,6 +54,22 @@ def test_twist_scaling():
     assert Twist(1, -2, 0.5) * 2 == Twist(2, -4, 1)
     assert 0.5 * Twist(1, -2, 0.5) == Twist(0.5, -1, 0.25)
     assert -Twist(1, -2, 0.5) == Twist(-1, 2, -0.5)
+
+
+def test_twist_field_velocity_round_trip():
+    rng = np.random.default_rng(14)
+    for _ in range(30):
+        theta = rng.uniform(-4, 4)
+        v_field = rng.normal(size=2)
+        twist = Twist.from_field_velocity(v_field, 0.3, theta)
+        np.testing.assert_allclose(twist.field_velocity(theta), v_field, atol=1e-14)
+        # Body velocity is R^T v_field, as for points (without the translation).
+        np.testing.assert_allclose(
+            twist.as_vector()[:2], rotation_matrix(theta).T @ v_field, atol=1e-14
+        )
+        assert twist.omega == 0.3
+    with pytest.raises(ValueError, match=r"velocity_field must have shape \(2,\), got shape \(3,\)"):
+        Twist.from_field_velocity([1, 2, 3], 0.0, 0.0)
 
 
 # --- frames ------------------------------------------------------------------------------
