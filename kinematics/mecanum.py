@@ -173,7 +173,8 @@ class MecanumKinematics:
         >>> MecanumKinematics(0.5, 0.5, 0.5).displacement_from_wheel_deltas([4, 4, 4, 4])
         Twist(vx=2, vy=0, ω=0 rad/s)
         """
-        return Twist.from_vector(self.forward_matrix @ _wheel_speed_array(dphi, "wheel deltas dphi"))
+        dphi_array = _wheel_speed_array(dphi, "wheel deltas dphi")
+        return Twist.from_vector(self.forward_matrix @ dphi_array)
 
     def wheel_deltas_from_displacement(self, displacement: Any) -> WheelSpeeds:
         """Wheel angle changes (rad) that a body displacement (dx, dy, dtheta) implies."""

@@ -84,7 +84,9 @@ class MecanumOdometry:
         start_wheel_angles: Any = (0.0, 0.0, 0.0, 0.0),
     ) -> None:
         if not isinstance(kinematics, MecanumKinematics):
-            raise ValueError(f"kinematics must be a MecanumKinematics, got {type(kinematics).__name__}")
+            raise ValueError(
+                f"kinematics must be a MecanumKinematics, got {type(kinematics).__name__}"
+            )
         if method not in ("exp", "euler"):
             raise ValueError(f"method must be 'exp' or 'euler', got {method!r}")
         self._kinematics = kinematics

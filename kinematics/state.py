@@ -187,7 +187,9 @@ class Pose:
         return self.field_from_robot().inverse()
 
     def relative_to(self, other: Pose) -> Pose:
-        """This pose seen from ``other``'s frame: ``other.robot_from_field @ self.field_from_robot``.
+        """This pose seen from ``other``'s frame.
+
+        That is ``other.robot_from_field() @ self.field_from_robot()`` read back as a pose.
 
         The heading comes out wrapped into (-pi, pi].
 
@@ -199,7 +201,10 @@ class Pose:
         return Pose.from_transform(other.robot_from_field() @ self.field_from_robot())
 
     def transform_by(self, robot_from_new: Transform) -> Pose:
-        """The pose of a frame given relative to this one: ``field_from_robot @ robot_from_new``."""
+        """The pose of a frame given relative to this one: ``field_from_robot @ robot_from_new``.
+
+        The heading comes out wrapped into (-pi, pi].
+        """
         return Pose.from_transform(self.field_from_robot() @ robot_from_new)
 
     def exp(self, twist: Twist, dt: float = 1.0) -> Pose:

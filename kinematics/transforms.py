@@ -47,14 +47,18 @@ def cos_sin(theta: float) -> tuple[float, float]:
     ``math.cos(math.pi / 2)`` is 6.1e-17, not 0, so a robot turned 90 degrees would map
     integer points to 71.99999999999999. Snapping the float multiples of pi/2 keeps the
     lecture's examples exact and quarter-turn rotations exactly orthogonal; every other
-    angle goes straight to the libm functions.
+    angle goes straight to the libm functions. Only the first 16 turns either way are
+    snapped: beyond that the float nearest k * pi/2 sits far enough from the true multiple
+    that snapping would cost more accuracy than it saves.
 
     >>> cos_sin(math.pi / 2)
     (0.0, 1.0)
+    >>> cos_sin(-math.pi)
+    (-1.0, 0.0)
     """
     turns = theta / _QUARTER_TURN
     k = round(turns)
-    if k * _QUARTER_TURN == theta:
+    if abs(k) <= 64 and k * _QUARTER_TURN == theta:
         return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[k % 4]
     return math.cos(theta), math.sin(theta)
 
@@ -134,7 +138,9 @@ def apply_homogeneous(matrix_3x3: Any, points: Any) -> np.ndarray:
     """
     m = _validate.matrix(matrix_3x3, (3, 3), "matrix_3x3")
     if not np.array_equal(m[2], [0.0, 0.0, 1.0]):
-        raise ValueError(f"matrix_3x3 must be affine (last row [0, 0, 1]), got last row {m[2].tolist()}")
+        raise ValueError(
+            f"matrix_3x3 must be affine (last row [0, 0, 1]), got last row {m[2].tolist()}"
+        )
     p = _validate.points(points, "points")
     return p @ m[:2, :2].T + m[:2, 2]
 

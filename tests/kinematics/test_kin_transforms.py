@@ -291,3 +291,13 @@ def test_rotation_and_wrap_bad_angle():
         wrap_angle(np.array([0.0, np.inf]))
     with pytest.raises(ValueError, match=r"theta must be a finite number, got True"):
         rotation_matrix(True)
+
+
+def test_quarter_turn_snapping_only_near_exact_multiples():
+    # Exact float multiples of pi/2 give exact rotations; a neighbouring float does not.
+    assert rotation_matrix(3 * (math.pi / 2)).tolist() == [[0.0, 1.0], [-1.0, 0.0]]
+    nearby = math.nextafter(math.pi / 2, 4)
+    assert rotation_matrix(nearby)[0, 0] == math.cos(nearby) != 0.0
+    # Far out (beyond 16 turns) the libm values are used as they are.
+    far = 1000 * (math.pi / 2)
+    assert rotation_matrix(far)[0, 0] == math.cos(far)
