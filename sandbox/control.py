@@ -1,0 +1,183 @@
+"""The robot's program: the command timeline, turned into four motor powers each control tick.
+
+Commands (from `sandbox.config`):
+
+- `power`: raw powers for lf, lb, rb, rf, clipped to [-1, 1].
+- `drive`: forward, strafe, turn in [-1, 1], mixed through the inverse kinematics and
+  normalised so forward = 1 asks for the free speed r * w_free, strafe = 1 the same
+  sideways, and turn = 1 the free spin r * w_free / (l + b). Mixed powers beyond 1 are
+  scaled down together (desaturated), which keeps the direction of motion. With
+  `frame="field"` the (forward, strafe) request is along field x and y and is rotated into
+  the robot frame with the current heading (what an IMU gives a real robot).
+- `goto`: feedback to a field pose. The position error is expressed in the robot frame
+  and the heading error wrapped to (-pi, pi]; the commanded twist is
+  xi_cmd = K_P * error - K_D * xi (per second, dimensionless), mixed and desaturated like
+  a drive. Since power p drives a wheel towards p * w_free, xi_cmd maps to powers through
+  H_ik / w_free. With the motors' time constant of about 0.1 s, K_P = 4 /s and K_D = 0.3
+  give a damping ratio near one. It ends when position and heading are within the
+  command's tolerances and the robot has settled (it would take longer than
+  `SETTLE_TIME` to drift out of tolerance at its current speed), or at its timeout. The
+  feedback uses the true pose: the sandbox gives the robot perfect localisation, so a
+  goto shows the drive, not a localiser.
+- `wait`: zero power, so the robot brakes or floats as `zero_power` says.
+
+Durations count in control ticks, round(duration * control_hz), so a timeline lands on
+the same ticks every run. Everything per tick is plain floats: it runs at 50 Hz in a loop
+the benchmark measures.
+"""
+
+from __future__ import annotations
+
+import math
+
+from kinematics import MecanumKinematics
+from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, ScenarioConfig, WaitCommand
+
+K_P = 4.0
+"""1/s: commanded speed per unit position (or heading) error for `goto`."""
+
+K_D = 0.3
+"""Dimensionless: commanded speed removed per unit of current speed for `goto`."""
+
+SETTLE_TIME = 0.25
+"""s: a goto has settled when its speed would not carry it out of tolerance in this time."""
+
+
+def _finite(value, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{where} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _wrap(angle: float) -> float:
+    """Angle in (-pi, pi]."""
+    wrapped = math.remainder(angle, 2.0 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+class Controller:
+    """Steps through the timeline; mutable, one per simulation.
+
+    Parameters
+    ----------
+    config : ScenarioConfig
+        Supplies the commands, the control rate and the robot.
+    kinematics : MecanumKinematics
+        The chassis geometry (SI), for the mixing.
+    free_speed : float
+        The motors' free speed at the wheel, rad/s.
+    """
+
+    __slots__ = ("commands", "control_hz", "_mix", "_index", "_start_tick", "_ticks", "_free_twist", "powers")
+
+    def __init__(self, config: ScenarioConfig, kinematics: MecanumKinematics, free_speed: float):
+        self.control_hz = float(config.sim.control_hz)
+        self.commands: tuple[Command, ...] = tuple(config.commands)
+        self._ticks = [self._check(c, k, config.source) for k, c in enumerate(self.commands)]
+        r, lever = kinematics.wheel_radius, kinematics.lever_arm
+        # Normalised mixing: powers = mix @ (forward, strafe, turn), the rows of H_ik scaled
+        # by the free twist (r w_free, r w_free, r w_free / (l + b)) and divided by w_free.
+        self._free_twist = (r * free_speed, r * free_speed, r * free_speed / lever)
+        h_ik = kinematics.inverse_matrix
+        self._mix = tuple(
+            tuple(float(h_ik[i, j]) * self._free_twist[j] / free_speed for j in range(3)) for i in range(4)
+        )
+        self._index = 0
+        self._start_tick = 0
+        self.powers = (0.0, 0.0, 0.0, 0.0)
+
+    def _check(self, command: Command, k: int, source: str) -> int:
+        where = f"{source}: commands[{k}]"
+        if isinstance(command, GotoCommand):
+            for name in ("x", "y", "heading"):
+                _finite(getattr(command, name), f"{where}.{name}")
+            for name in ("timeout", "position_tolerance", "heading_tolerance"):
+                if not _finite(getattr(command, name), f"{where}.{name}") > 0:
+                    raise ValueError(f"{where}.{name} must be > 0, got {getattr(command, name)!r}")
+            return int(round(command.timeout * self.control_hz))
+        if isinstance(command, PowerCommand):
+            if len(command.powers) != 4:
+                raise ValueError(f"{where}.powers must hold 4 values (lf, lb, rb, rf), got {command.powers!r}")
+            for i, p in enumerate(command.powers):
+                _finite(p, f"{where}.powers[{i}]")
+        elif isinstance(command, DriveCommand):
+            for name in ("forward", "strafe", "turn"):
+                _finite(getattr(command, name), f"{where}.{name}")
+            if command.frame not in ("robot", "field"):
+                raise ValueError(f"{where}.frame must be 'robot' or 'field', got {command.frame!r}")
+        elif not isinstance(command, WaitCommand):
+            raise ValueError(f"{where} is not a power, drive, goto or wait command: {command!r}")
+        if _finite(command.duration, f"{where}.duration") < 0:
+            raise ValueError(f"{where}.duration must be >= 0 s, got {command.duration!r}")
+        return int(round(command.duration * self.control_hz))
+
+    @property
+    def finished(self) -> bool:
+        """True once every command has run."""
+        return self._index >= len(self.commands)
+
+    @property
+    def current(self) -> Command | None:
+        """The command in charge, or None after the timeline."""
+        return None if self.finished else self.commands[self._index]
+
+    def update(self, tick: int, pose: tuple[float, float, float], twist: tuple[float, float, float]) -> tuple[float, ...]:
+        """Powers (lf, lb, rb, rf) for control tick `tick`, given the true pose and body twist (SI).
+
+        Moves on to the next command when the current one is over; zero powers after the
+        timeline.
+        """
+        while not self.finished:
+            command = self.commands[self._index]
+            elapsed = tick - self._start_tick
+            if elapsed >= self._ticks[self._index] or (
+                isinstance(command, GotoCommand) and self._arrived(command, pose, twist)
+            ):
+                self._index += 1
+                self._start_tick = tick
+                continue
+            self.powers = self._powers(command, pose, twist)
+            return self.powers
+        self.powers = (0.0, 0.0, 0.0, 0.0)
+        return self.powers
+
+    def _powers(self, command: Command, pose, twist) -> tuple[float, ...]:
+        if isinstance(command, PowerCommand):
+            return tuple(min(1.0, max(-1.0, float(p))) for p in command.powers)
+        if isinstance(command, WaitCommand):
+            return (0.0, 0.0, 0.0, 0.0)
+        if isinstance(command, DriveCommand):
+            forward, strafe = command.forward, command.strafe
+            if command.frame == "field":
+                c, s = math.cos(pose[2]), math.sin(pose[2])
+                forward, strafe = c * forward + s * strafe, c * strafe - s * forward
+            return self._mixed(forward, strafe, command.turn)
+        ex, ey, eh = self._error(command, pose)
+        vmax, _, wmax = self._free_twist
+        forward = (K_P * ex - K_D * twist[0]) / vmax
+        strafe = (K_P * ey - K_D * twist[1]) / vmax
+        turn = (K_P * eh - K_D * twist[2]) / wmax
+        return self._mixed(forward, strafe, turn)
+
+    def _mixed(self, forward: float, strafe: float, turn: float) -> tuple[float, ...]:
+        powers = [row[0] * forward + row[1] * strafe + row[2] * turn for row in self._mix]
+        peak = max(abs(p) for p in powers)
+        if peak > 1.0:
+            powers = [p / peak for p in powers]
+        return tuple(powers)
+
+    @staticmethod
+    def _error(command: GotoCommand, pose) -> tuple[float, float, float]:
+        """Target minus pose: position in the robot frame (m), heading wrapped (rad)."""
+        dx, dy = command.x - pose[0], command.y - pose[1]
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        return c * dx + s * dy, c * dy - s * dx, _wrap(command.heading - pose[2])
+
+    def _arrived(self, command: GotoCommand, pose, twist) -> bool:
+        ex, ey, eh = self._error(command, pose)
+        return (
+            math.hypot(ex, ey) <= command.position_tolerance
+            and abs(eh) <= command.heading_tolerance
+            and math.hypot(twist[0], twist[1]) * SETTLE_TIME <= command.position_tolerance
+            and abs(twist[2]) * SETTLE_TIME <= command.heading_tolerance
+        )

@@ -1,0 +1,242 @@
+"""Run a scenario: fixed-step physics under a fixed-rate controller, recorded per control tick.
+
+>>> from sandbox.config import ScenarioConfig, DriveCommand
+>>> sim = Simulation(ScenarioConfig(commands=(DriveCommand(forward=1.0, duration=1.0),)))
+>>> trajectory = sim.run()
+>>> len(trajectory), round(float(trajectory.t[-1]), 6), sim.done
+(51, 1.0, True)
+
+Timing. Physics steps every dt = 1 / physics_hz, control ticks at k / control_hz. When
+physics_hz is not a multiple of control_hz (the default 240 and 50), tick k fires after
+physics step j_k = round(k * physics_hz / control_hz), the step nearest its nominal time,
+and row k of the trajectory is the state there, stamped with the physics time
+j_k / physics_hz. The powers chosen at a tick hold until the next. With a `duration`
+the run ends after exactly round(duration * physics_hz) steps (zero power once the
+timeline is over), with a last row there if that is between ticks; without one it ends
+at the tick the timeline finishes.
+
+What each row holds: see `sandbox.trajectory`. Wheel speeds are the wheels' own speeds,
+which the encoders integrate; odometry (`kinematics.odometry.MecanumOdometry`, "exp")
+reads those encoder angles every tick. Wheel forces are the last physics step's, and
+slip is set if the traction cap bound on any physics step since the previous row.
+
+Same config, same arrays, bit for bit: there is no randomness in the physics, the step is
+fixed and the order of every operation is fixed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from kinematics import Pose
+from kinematics.odometry import MecanumOdometry
+from kinematics.transforms import field_to_camera, field_to_robot
+from sandbox.config import ScenarioConfig
+from sandbox.control import Controller
+from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain
+from sandbox.physics.world import build_world
+from sandbox.trajectory import Trajectory
+
+
+def _rate(value, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{where} must be a positive number of Hz, got {value!r}")
+    return float(value)
+
+
+class Simulation:
+    """One run of one scenario. Mutable: `step()` advances it one control tick.
+
+    Parameters
+    ----------
+    config : ScenarioConfig
+        The run, SI units throughout.
+    wheel_inertia : float
+        J of each wheel with its gearbox at the wheel shaft, kg m^2 (see `sandbox.physics.robot`).
+    """
+
+    def __init__(self, config: ScenarioConfig, *, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
+        self.config = config
+        self.physics_hz = _rate(config.sim.physics_hz, f"{config.source}: sim.physics_hz")
+        self.control_hz = _rate(config.sim.control_hz, f"{config.source}: sim.control_hz")
+        if self.control_hz > self.physics_hz:
+            raise ValueError(
+                f"{config.source}: sim.control_hz ({self.control_hz:g}) must not exceed sim.physics_hz ({self.physics_hz:g})"
+            )
+        if config.duration is not None and not (
+            isinstance(config.duration, (int, float)) and math.isfinite(config.duration) and config.duration >= 0
+        ):
+            raise ValueError(f"{config.source}: duration must be a number of seconds >= 0, got {config.duration!r}")
+        self.world = build_world(config.field, config.source)
+        self.drivetrain = Drivetrain(config.robot, self.world.space, 1.0 / self.physics_hz, wheel_inertia)
+        self.controller = Controller(config, self.drivetrain.kinematics, self.drivetrain.motor.free_speed)
+        start = config.robot.start
+        self.odometry = MecanumOdometry(self.drivetrain.kinematics, Pose(start.x, start.y, start.theta), method="exp")
+        self._points_field = np.array([(p.x, p.y) for p in config.points], dtype=float).reshape(-1, 2)
+        camera = config.robot.camera
+        self._camera_mount = None if camera is None else Pose(camera.x, camera.y, camera.heading)
+        self._end_steps = None if config.duration is None else int(round(config.duration * self.physics_hz))
+        self._steps = 0
+        self._tick = 0
+        self._slip_since_row = [False, False, False, False]
+        self._done = False
+        self._rows: dict[str, list] = {
+            name: []
+            for name in (
+                "t", "pose", "twist", "wheel_speeds", "powers", "wheel_forces", "slip", "odometry",
+                "contacts", "obstacle_poses", "points_robot", "points_camera", "points_in_view",
+            )
+        }
+        self._control()
+        self._record()
+        if self._finished_now():
+            self._done = True
+
+    # -- state ---------------------------------------------------------------------------
+
+    @property
+    def time(self) -> float:
+        """Simulated seconds so far (physics steps / physics_hz)."""
+        return self._steps / self.physics_hz
+
+    @property
+    def pose(self) -> Pose:
+        """The robot's true pose, field frame, SI (heading unwrapped)."""
+        body = self.drivetrain.body
+        return Pose(body.position.x, body.position.y, body.angle)
+
+    @property
+    def done(self) -> bool:
+        return self._done
+
+    # -- running -------------------------------------------------------------------------
+
+    def _tick_step(self, tick: int) -> int:
+        return int(math.floor(tick * self.physics_hz / self.control_hz + 0.5))
+
+    def _finished_now(self) -> bool:
+        if self._end_steps is None:
+            return self.controller.finished
+        return self._steps >= self._end_steps
+
+    def _control(self) -> None:
+        body = self.drivetrain.body
+        pose = (body.position.x, body.position.y, body.angle)
+        twist = (self.drivetrain.vx, self.drivetrain.vy, self.drivetrain.omega)
+        self.drivetrain.set_powers(self.controller.update(self._tick, pose, twist))
+
+    def step(self) -> None:
+        """Advance one control tick (or to the end time, if that comes first) and record it."""
+        if self._done:
+            return
+        target = self._tick_step(self._tick + 1)
+        on_tick = True
+        if self._end_steps is not None and target > self._end_steps:
+            target, on_tick = self._end_steps, False
+        drive = self.drivetrain
+        space_step = self.world.space.step
+        dt = drive.dt
+        slip_seen = self._slip_since_row
+        apply_forces, sense, slip = drive.apply_forces, drive.sense, drive.slip
+        for _ in range(target - self._steps):
+            apply_forces()
+            space_step(dt)
+            sense()
+            if slip[0] or slip[1] or slip[2] or slip[3]:
+                for i in range(4):
+                    slip_seen[i] = slip_seen[i] or slip[i]
+        self._steps = target
+        if on_tick:
+            self._tick += 1
+            self._control()
+        else:
+            drive.set_powers((0.0, 0.0, 0.0, 0.0))
+        self._record()
+        if not on_tick or self._finished_now():
+            self._done = True
+
+    def run(self) -> Trajectory:
+        """Run to the end and return the whole trajectory."""
+        while not self._done:
+            self.step()
+        return self.trajectory()
+
+    # -- recording -----------------------------------------------------------------------
+
+    def _record(self) -> None:
+        rows = self._rows
+        drive = self.drivetrain
+        body = drive.body
+        pose = (body.position.x, body.position.y, body.angle)
+        rows["t"].append(self._steps / self.physics_hz)
+        rows["pose"].append(pose)
+        rows["twist"].append((drive.vx, drive.vy, drive.omega))
+        rows["wheel_speeds"].append(tuple(drive.wheel_speeds))
+        rows["powers"].append(tuple(drive.powers))
+        rows["wheel_forces"].append(tuple(drive.wheel_forces()) if self._steps else (0.0, 0.0, 0.0, 0.0))
+        rows["slip"].append(tuple(self._slip_since_row))
+        self._slip_since_row = [False, False, False, False]
+        odo = self.odometry.update(list(drive.wheel_angles)) if self._steps else self.odometry.pose
+        rows["odometry"].append((odo.x, odo.y, odo.theta))
+        rows["contacts"].append(self._contacts())
+        rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.obstacles))
+        if len(self._points_field):
+            rows["points_robot"].append(field_to_robot(pose, self._points_field))
+            if self._camera_mount is not None:
+                camera = self.config.robot.camera
+                p_camera = field_to_camera(pose, self._camera_mount, self._points_field)
+                distance = np.hypot(p_camera[:, 0], p_camera[:, 1])
+                bearing = np.arctan2(p_camera[:, 1], p_camera[:, 0])
+                rows["points_camera"].append(p_camera)
+                rows["points_in_view"].append(
+                    (p_camera[:, 0] > 0) & (np.abs(bearing) <= camera.fov / 2.0) & (distance <= camera.range)
+                )
+
+    def _contacts(self) -> int:
+        count = [0]
+
+        def add(arbiter) -> None:
+            count[0] += len(arbiter.contact_point_set.points)
+
+        self.drivetrain.body.each_arbiter(add)
+        return count[0]
+
+    def trajectory(self) -> Trajectory:
+        """The rows recorded so far as a Trajectory (a copy; the run may go on)."""
+        rows = self._rows
+        n = len(rows["t"])
+        p = len(self._points_field)
+        k = len(self.world.obstacles)
+        camera = self._camera_mount is not None
+        if p:
+            points_robot = np.array(rows["points_robot"], dtype=float)
+        else:
+            points_robot = np.zeros((n, 0, 2))
+        if camera:
+            points_camera = np.array(rows["points_camera"], dtype=float) if p else np.zeros((n, 0, 2))
+            points_in_view = np.array(rows["points_in_view"], dtype=bool) if p else np.zeros((n, 0), dtype=bool)
+        else:
+            points_camera = points_in_view = None
+        return Trajectory(
+            config=self.config,
+            t=np.array(rows["t"], dtype=float),
+            pose=np.array(rows["pose"], dtype=float).reshape(n, 3),
+            twist=np.array(rows["twist"], dtype=float).reshape(n, 3),
+            wheel_speeds=np.array(rows["wheel_speeds"], dtype=float).reshape(n, 4),
+            powers=np.array(rows["powers"], dtype=float).reshape(n, 4),
+            wheel_forces=np.array(rows["wheel_forces"], dtype=float).reshape(n, 4),
+            slip=np.array(rows["slip"], dtype=bool).reshape(n, 4),
+            odometry=np.array(rows["odometry"], dtype=float).reshape(n, 3),
+            contacts=np.array(rows["contacts"], dtype=int).reshape(n),
+            obstacle_poses=np.array(rows["obstacle_poses"], dtype=float).reshape(n, k, 3),
+            points_robot=points_robot.reshape(n, p, 2),
+            points_camera=points_camera,
+            points_in_view=points_in_view,
+        )
+
+
+def simulate(config: ScenarioConfig) -> Trajectory:
+    """Run `config` to the end: ``Simulation(config).run()``."""
+    return Simulation(config).run()
