@@ -4,8 +4,10 @@ This is the contract between the simulation, the scenario/expectation layer and 
 renderer. The renderer reads only this (plus the config inside it); it never reaches
 into physics.
 
-Row k is the state sampled at control tick k (t = k / control_hz), plus one final row
-at the end time if that is not on a tick. Shapes use N rows, P tracked points and K
+Row k is the state sampled at control tick k, plus one final row at the end time if that
+is not on a tick. `t` holds the physics time of each row: k / control_hz when physics_hz
+is a multiple of control_hz, otherwise the physics step nearest that (see
+`sandbox.simulation`). Shapes use N rows, P tracked points and K
 obstacles (static ones included, in `config.field.obstacles` order).
 
 =================  ===========  ==========================================================
@@ -30,11 +32,18 @@ points_in_view     (N, P)       bool, inside the camera's field of view, or None
 
 from __future__ import annotations
 
+import csv
+import io
+import json
+import os
 from dataclasses import dataclass
 
 import numpy as np
 
-from sandbox.config import ScenarioConfig
+from sandbox.atomic import write_text_atomic
+from sandbox.config import WHEEL_NAMES, ScenarioConfig
+
+_STATE_KEYS = ("x", "y", "heading", "vx", "vy", "omega")
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -60,3 +69,151 @@ class Trajectory:
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
+
+    # -- reading -------------------------------------------------------------------------
+
+    def _state_columns(self) -> dict[str, np.ndarray]:
+        """SI columns of the quantities `sample` reports, keyed as expectations name them."""
+        columns = {
+            "x": self.pose[:, 0], "y": self.pose[:, 1], "heading": self.pose[:, 2],
+            "vx": self.twist[:, 0], "vy": self.twist[:, 1], "omega": self.twist[:, 2],
+        }
+        for k, name in enumerate(self.point_names):
+            columns[f"{name}_robot_x"] = self.points_robot[:, k, 0]
+            columns[f"{name}_robot_y"] = self.points_robot[:, k, 1]
+        columns["odo_x"] = self.odometry[:, 0]
+        columns["odo_y"] = self.odometry[:, 1]
+        columns["odo_heading"] = self.odometry[:, 2]
+        return columns
+
+    def sample(self, t: float) -> dict[str, float]:
+        """The state at time `t` (s), SI: linear between the rows either side, clamped to the run.
+
+        Keys: x, y, heading (rad, unwrapped), vx, vy, omega (robot frame), odo_x, odo_y,
+        odo_heading, and `<point>_robot_x` / `<point>_robot_y` for each tracked point.
+        """
+        if len(self) == 0:
+            raise ValueError("sample() on an empty trajectory")
+        t = float(t)
+        times = self.t
+        if t <= times[0]:
+            k, frac = 0, 0.0
+        elif t >= times[-1]:
+            k, frac = len(self) - 1, 0.0
+        else:
+            k = int(np.searchsorted(times, t, side="right")) - 1
+            frac = (t - float(times[k])) / (float(times[k + 1]) - float(times[k]))
+        out = {}
+        for key, column in self._state_columns().items():
+            value = float(column[k])
+            if frac:
+                value += frac * (float(column[k + 1]) - value)
+            out[key] = value
+        return out
+
+    @property
+    def final(self) -> dict[str, float]:
+        """`sample` at the last row."""
+        return self.sample(float(self.t[-1]))
+
+    # -- writing -------------------------------------------------------------------------
+
+    def _obstacle_names(self) -> list[str]:
+        names = [ob.name or f"obstacle{k}" for k, ob in enumerate(self.config.field.obstacles)]
+        return [n if names.count(n) == 1 else f"{n}_{k}" for k, n in enumerate(names)]
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every column as written to CSV/JSON, in the scenario's units (`config.units`).
+
+        Lengths in the length unit, headings (unwrapped) in the angle unit, speeds per
+        second, wheel speeds in angle units per second, powers in [-1, 1], forces in N,
+        slip and in-view flags as bool, contacts as int. Order: t, x, y, heading, vx, vy,
+        omega, w_lf, w_lb, w_rb, w_rf, `<point>_robot_x/_y` per point, then p_*, f_*,
+        slip_*, odo_x, odo_y, odo_heading, contacts, `<point>_camera_x/_y/_in_view` (with
+        a camera) and `<obstacle>_x/_y/_heading` per obstacle.
+        """
+        units = self.config.units
+        length, angle = units.length_from_si, units.angle_from_si
+        cols: dict[str, np.ndarray] = {
+            "t": self.t,
+            "x": length(self.pose[:, 0]),
+            "y": length(self.pose[:, 1]),
+            "heading": angle(self.pose[:, 2]),
+            "vx": length(self.twist[:, 0]),
+            "vy": length(self.twist[:, 1]),
+            "omega": angle(self.twist[:, 2]),
+        }
+        for i, wheel in enumerate(WHEEL_NAMES):
+            cols[f"w_{wheel}"] = angle(self.wheel_speeds[:, i])
+        for k, name in enumerate(self.point_names):
+            cols[f"{name}_robot_x"] = length(self.points_robot[:, k, 0])
+            cols[f"{name}_robot_y"] = length(self.points_robot[:, k, 1])
+        for i, wheel in enumerate(WHEEL_NAMES):
+            cols[f"p_{wheel}"] = self.powers[:, i]
+        for i, wheel in enumerate(WHEEL_NAMES):
+            cols[f"f_{wheel}"] = self.wheel_forces[:, i]
+        for i, wheel in enumerate(WHEEL_NAMES):
+            cols[f"slip_{wheel}"] = self.slip[:, i]
+        cols["odo_x"] = length(self.odometry[:, 0])
+        cols["odo_y"] = length(self.odometry[:, 1])
+        cols["odo_heading"] = angle(self.odometry[:, 2])
+        cols["contacts"] = self.contacts
+        if self.points_camera is not None and self.points_in_view is not None:
+            for k, name in enumerate(self.point_names):
+                cols[f"{name}_camera_x"] = length(self.points_camera[:, k, 0])
+                cols[f"{name}_camera_y"] = length(self.points_camera[:, k, 1])
+                cols[f"{name}_camera_in_view"] = self.points_in_view[:, k]
+        for k, name in enumerate(self._obstacle_names()):
+            cols[f"{name}_x"] = length(self.obstacle_poses[:, k, 0])
+            cols[f"{name}_y"] = length(self.obstacle_poses[:, k, 1])
+            cols[f"{name}_heading"] = angle(self.obstacle_poses[:, k, 2])
+        return cols
+
+    def units(self) -> dict[str, str]:
+        """The unit of each kind of column, for JSON and HUD text."""
+        u = self.config.units
+        return {
+            "time": "s", "length": u.length, "angle": u.angle,
+            "velocity": f"{u.length}/s", "angular_velocity": f"{u.angle}/s",
+            "wheel_speed": f"{u.angle}/s", "power": "1", "force": "N",
+        }
+
+    @staticmethod
+    def _cells(values: np.ndarray) -> list[str]:
+        if values.dtype == bool:
+            return ["1" if v else "0" for v in values.tolist()]
+        if np.issubdtype(values.dtype, np.integer):
+            return [str(v) for v in values.tolist()]
+        return [repr(float(v)) for v in values.tolist()]
+
+    def to_csv_text(self) -> str:
+        """The CSV text: a header row of column names, then one row per sample.
+
+        Floats are written with `repr`, so they read back to the same float.
+        """
+        cols = self.columns()
+        cells = [self._cells(np.asarray(v)) for v in cols.values()]
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow(cols.keys())
+        writer.writerows(zip(*cells))
+        return buffer.getvalue()
+
+    def write_csv(self, path: str | os.PathLike[str]) -> None:
+        """Write `to_csv_text()` to `path` atomically."""
+        write_text_atomic(path, self.to_csv_text())
+
+    def to_dict(self) -> dict:
+        """Name, units and every column (as lists), in the scenario's units."""
+        return {
+            "name": self.config.name,
+            "source": self.config.source,
+            "units": self.units(),
+            "points": list(self.point_names),
+            "obstacles": self._obstacle_names(),
+            "columns": {name: np.asarray(v).tolist() for name, v in self.columns().items()},
+        }
+
+    def write_json(self, path: str | os.PathLike[str]) -> None:
+        """Write `to_dict()` as JSON to `path` atomically."""
+        write_text_atomic(path, json.dumps(self.to_dict(), indent=1) + "\n")
