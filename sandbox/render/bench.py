@@ -1,0 +1,135 @@
+"""Export benchmark: how fast frames reach the file, and how well drawing hides behind encoding.
+
+Two timings over the same frames, same ffmpeg settings, same run:
+
+- encoder only: pre-made frames piped to ffmpeg (libx264, yuv420p) as fast as it takes them;
+- full export: `export_video`, drawing every frame while ffmpeg encodes the earlier ones.
+
+The ratio encoder-only / full export is 1.0 when drawing costs nothing extra, i.e. is
+entirely hidden behind encoding. Run ``python -m sandbox.render.bench``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from sandbox.render.export import FfmpegPipe, export_video, ffmpeg_exe, x264_args
+from sandbox.render.renderer import Renderer
+from sandbox.trajectory import Trajectory
+
+PREMADE = 24
+"""Distinct pre-made frames cycled in the encoder-only run (memory stays small)."""
+
+
+def default_trajectory() -> Trajectory:
+    """The bundled default scenario, simulated (needs the physics and the scenario loader)."""
+    from sandbox.scenario import DEFAULT_SCENARIO, load_scenario
+    from sandbox.simulation import Simulation
+
+    return Simulation(load_scenario(DEFAULT_SCENARIO)).run()
+
+
+def _fit(trajectory: Trajectory, frames: int, width: int) -> Trajectory:
+    """The same run rendered `width` px wide at the fps that gives exactly `frames` frames."""
+    end = float(trajectory.t[-1])
+    if end <= 0:
+        raise ValueError("the benchmark needs a trajectory longer than zero seconds")
+    fps = (frames - 1) / end
+    config = trajectory.config
+    config = replace(config, render=replace(config.render, fps=fps, width=width))
+    return replace(trajectory, config=config)
+
+
+def export_benchmark(trajectory: Trajectory | None = None, *, frames: int = 300, width: int = 1280,
+                     verbose: bool = True) -> dict:
+    """Time encoder-only and full export of `frames` frames `width` px wide.
+
+    Parameters
+    ----------
+    trajectory : Trajectory, optional
+        The run to draw; default the bundled default scenario, simulated.
+    frames : int
+        Frames per timing (the run's fps is adjusted to give exactly this many).
+    width : int
+        Frame width in pixels (1280 gives 1280 x 720).
+
+    Returns
+    -------
+    dict
+        ``frames``, ``width``, ``height``, ``draw_fps`` (drawing alone),
+        ``encode_fps`` (encoder only), ``export_fps`` (full export), ``ratio``
+        (encoder-only time / full-export time) and the seconds behind each.
+    """
+    if frames < 2:
+        raise ValueError(f"frames must be at least 2, got {frames}")
+    exe = ffmpeg_exe()
+    if exe is None:
+        raise RuntimeError("the export benchmark needs imageio-ffmpeg's ffmpeg binary")
+    run = _fit(default_trajectory() if trajectory is None else trajectory, frames, width)
+    renderer = Renderer(run)
+    times = renderer.frame_times()
+    if len(times) != frames:
+        raise RuntimeError(f"expected {frames} frame times, got {len(times)}")
+    height = renderer.shape[0]
+
+    picks = np.linspace(0, len(times) - 1, PREMADE).round().astype(int)
+    premade = [renderer.frame_at(float(times[i])) for i in picks]
+
+    scratch = np.empty(renderer.shape, dtype=np.uint8)
+    start = time.perf_counter()
+    for t in times:
+        renderer.draw_into(scratch, float(t))
+    draw_s = time.perf_counter() - start
+
+    with tempfile.TemporaryDirectory(prefix="render-bench-") as tmp:
+        encoded = Path(tmp) / "encode_only.mp4"
+        start = time.perf_counter()
+        with FfmpegPipe(exe, x264_args(width, height, renderer.fps, encoded), renderer.shape) as pipe:
+            for k in range(frames):
+                buf = pipe.buffer()
+                np.copyto(buf, premade[k % PREMADE])
+                pipe.submit(buf)
+        encode_s = time.perf_counter() - start
+
+        start = time.perf_counter()
+        export_video(run, Path(tmp) / "full_export.mp4")
+        export_s = time.perf_counter() - start
+
+    result = {
+        "frames": frames,
+        "width": width,
+        "height": height,
+        "draw_seconds": draw_s,
+        "encode_seconds": encode_s,
+        "export_seconds": export_s,
+        "draw_fps": frames / draw_s,
+        "encode_fps": frames / encode_s,
+        "export_fps": frames / export_s,
+        "ratio": encode_s / export_s,
+    }
+    if verbose:
+        print(f"render export benchmark: {frames} frames at {width}x{height}")
+        print(f"  drawing only : {result['draw_fps']:7.1f} frames/s ({draw_s:.2f} s)")
+        print(f"  encoder only : {result['encode_fps']:7.1f} frames/s ({encode_s:.2f} s)")
+        print(f"  full export  : {result['export_fps']:7.1f} frames/s ({export_s:.2f} s)")
+        print(f"  encoder-only / full-export time = {result['ratio']:.2f}")
+    return result
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m sandbox.render.bench", description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=300)
+    parser.add_argument("--width", type=int, default=1280)
+    args = parser.parse_args(argv)
+    export_benchmark(frames=args.frames, width=args.width)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,88 @@
+"""Where things land in the image: the one `image_from_field` transform and pixel helpers.
+
+The image is `width` x `height` pixels with height = round(width * 9 / 16). The field
+square (`height` x `height`) sits on the left; the HUD panel fills the rest. Field
+coordinates (metres, field frame, +y up) reach pixels only through `image_from_field`,
+a homogeneous transform built with the kinematics module: a uniform scale, the y axis
+flipped (images count rows downwards), and the field origin at the square's centre.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from kinematics.transforms import apply_homogeneous, homogeneous
+from sandbox.config import FieldConfig
+
+SHIFT = 4
+"""Fractional bits of the fixed-point pixel coordinates handed to OpenCV (1/16 px)."""
+
+ONE = 1 << SHIFT
+"""One pixel in fixed-point units."""
+
+
+def image_height(width: int) -> int:
+    """Image height in pixels for an image `width` pixels wide (16:9)."""
+    return int(round(width * 9 / 16))
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class FrameLayout:
+    """Image size and the field-to-pixel mapping for one render.
+
+    Attributes
+    ----------
+    width, height : int
+        Image size in pixels.
+    pixels_per_metre : float
+        Scale of the field square.
+    image_from_field : np.ndarray, shape (3, 3)
+        Homogeneous transform from field-frame metres to pixel coordinates (column, row),
+        pixel centres at integers.
+    """
+
+    width: int
+    height: int
+    pixels_per_metre: float
+    image_from_field: np.ndarray
+
+    @classmethod
+    def for_field(cls, field: FieldConfig, width: int) -> FrameLayout:
+        """Fit the field, its walls and a small margin into the left square.
+
+        Parameters
+        ----------
+        field : FieldConfig
+            The field (size and wall thickness in metres).
+        width : int
+            Image width in pixels; at least 160.
+        """
+        width = int(width)
+        if width < 160:
+            raise ValueError(f"render width must be at least 160 px, got {width}")
+        height = image_height(width)
+        walls = field.wall_thickness if field.walls else 0.0
+        span = field.size + 2.0 * walls + 0.04 * field.size
+        scale = height / span
+        centre = (height - 1) / 2.0
+        image_from_field = homogeneous(np.array([[scale, 0.0], [0.0, -scale]]), np.array([centre, centre]))
+        return cls(width, height, scale, np.asarray(image_from_field, dtype=float))
+
+    @property
+    def panel_x(self) -> int:
+        """First pixel column of the HUD panel."""
+        return self.height
+
+    def to_pixels(self, points_field: np.ndarray) -> np.ndarray:
+        """Field-frame points (N, 2) in metres to pixel coordinates (N, 2), floats."""
+        return apply_homogeneous(self.image_from_field, np.asarray(points_field, dtype=float).reshape(-1, 2))
+
+    def metres_to_pixels(self, length: float) -> float:
+        return float(length) * self.pixels_per_metre
+
+
+def to_fixed(pixels: np.ndarray) -> np.ndarray:
+    """Float pixel coordinates to OpenCV's fixed point (int32, `SHIFT` fractional bits)."""
+    return np.rint(np.asarray(pixels) * ONE).astype(np.int32)

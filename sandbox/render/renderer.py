@@ -1,0 +1,325 @@
+"""Frames of a trajectory: the static background once, then each frame's layers on a copy.
+
+Layers (names in `sandbox.config.LAYERS`) are drawn in a fixed z-order chosen so nothing
+important hides: the field first, then the trail and the odometry ghost under the robot,
+then the robot, its forces, the camera wedge, the vectors and points, the frame axes on
+top, and the HUD panel beside the field.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+
+from kinematics import Pose
+from kinematics.transforms import apply_homogeneous
+from sandbox.config import LAYERS, Obstacle
+from sandbox.render import draw, style
+from sandbox.render.hud import Hud, number
+from sandbox.render.layout import ONE, FrameLayout, to_fixed
+from sandbox.render.sampling import FrameState, TrajectorySampler
+from sandbox.render.sketch import RobotSketch
+from sandbox.render.style import Sizes
+from sandbox.trajectory import Trajectory
+
+TILE = 24 * 0.0254
+"""An FTC foam mat tile is 24 in square."""
+
+
+def resolve_layers(layers: Iterable[str] | None, default: Iterable[str]) -> frozenset[str]:
+    """Validate layer names; None means `default` (the scenario's `[render] layers`)."""
+    chosen = tuple(default if layers is None else layers)
+    if isinstance(layers, str):
+        raise ValueError(f"layers must be a sequence of layer names, got the string {layers!r}")
+    unknown = [name for name in chosen if name not in LAYERS]
+    if unknown:
+        raise ValueError(f"unknown render layer(s) {unknown}; expected some of {list(LAYERS)}")
+    return frozenset(chosen)
+
+
+def frame_count(end_time: float, fps: float) -> int:
+    """Frames in a video of a run lasting `end_time` seconds: frame k shows t = k / fps."""
+    if not (fps > 0 and math.isfinite(fps)):
+        raise ValueError(f"fps must be a positive number, got {fps!r}")
+    # The small slack keeps 2.0 s at 30 fps at 61 frames despite 2.0 * 30 = 59.99999...
+    return int(math.floor(end_time * fps + 1e-9)) + 1
+
+
+def _obstacle_outline(obstacle: Obstacle, steps: int = 40) -> np.ndarray:
+    """Outline (M, 2) in the obstacle's own frame, metres."""
+    if obstacle.shape == "circle":
+        a = np.linspace(0.0, 2.0 * math.pi, steps, endpoint=False)
+        return obstacle.radius * np.stack([np.cos(a), np.sin(a)], axis=1)
+    if obstacle.shape == "polygon":
+        return np.asarray(obstacle.points, dtype=float).reshape(-1, 2)
+    w, h = obstacle.width / 2.0, obstacle.height / 2.0
+    return np.array([(w, h), (-w, h), (-w, -h), (w, -h)])
+
+
+def _pose_matrix(x: float, y: float, theta: float) -> np.ndarray:
+    return np.asarray(Pose(float(x), float(y), float(theta)).field_from_robot().matrix, dtype=float)
+
+
+class Renderer:
+    """Draws frames of `trajectory` (BGR uint8 images, `height` x `width` x 3).
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        The run to draw; only its arrays and `trajectory.config` are read.
+    layers : iterable of str, optional
+        Layer names to draw (see `sandbox.config.LAYERS`); default the scenario's
+        `[render] layers`.
+    width : int, optional
+        Image width in pixels; default `[render] width`. The height is round(width * 9 / 16).
+    """
+
+    def __init__(self, trajectory: Trajectory, *, layers: Iterable[str] | None = None, width: int | None = None):
+        config = trajectory.config
+        self.trajectory = trajectory
+        self.layers = resolve_layers(layers, config.render.layers)
+        self.layout = FrameLayout.for_field(config.field, config.render.width if width is None else width)
+        self.sizes = Sizes(self.layout.height)
+        self.fps = float(config.render.fps)
+        self._sampler = TrajectorySampler(trajectory)
+        self._sketch = RobotSketch.from_config(config.robot, config.robot.camera)
+        self._movable = [i for i, o in enumerate(config.field.obstacles) if o.movable]
+        self._outlines = [_obstacle_outline(o) for o in config.field.obstacles]
+        self._points_field = np.array([(p.x, p.y) for p in config.points], dtype=float).reshape(-1, 2)
+        self._points_px = to_fixed(self.layout.to_pixels(self._points_field))
+        self._trail_px = to_fixed(self.layout.to_pixels(self._sampler.poses[:, :2]))
+        self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes)
+        self._background = self._draw_background()
+
+    # ----------------------------------------------------------------- public
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return (self.layout.height, self.layout.width, 3)
+
+    @property
+    def end_time(self) -> float:
+        return self._sampler.end_time
+
+    def frame_times(self) -> np.ndarray:
+        """The video's frame times in seconds: k / fps for k = 0 .. floor(T * fps)."""
+        return np.arange(frame_count(self.end_time, self.fps)) / self.fps
+
+    def frame_at(self, t: float) -> np.ndarray:
+        """A new frame (H, W, 3) uint8 BGR showing the state at time `t` seconds."""
+        out = np.empty(self.shape, dtype=np.uint8)
+        self.draw_into(out, t)
+        return out
+
+    def state_at(self, t: float) -> FrameState:
+        return self._sampler.at(t)
+
+    def draw_into(self, out: np.ndarray, t: float) -> np.ndarray:
+        """Draw the frame for time `t` into `out` (H, W, 3) uint8, reusing its memory."""
+        np.copyto(out, self._background)
+        state = self._sampler.at(t)
+        layers = self.layers
+        field_from_robot = _pose_matrix(*state.pose)
+        image_from_robot = self.layout.image_from_field @ field_from_robot
+        robot_px = to_fixed(apply_homogeneous(image_from_robot, self._sketch.points))
+        centre_px = robot_px[self._sketch.axes][0]
+
+        # Field layers draw into a view of the field square, so nothing spills onto the HUD.
+        canvas = out[:, : self.layout.panel_x]
+        if "field" in layers:
+            self._draw_movable(canvas, state)
+        if "trail" in layers:
+            self._draw_trail(canvas, state, centre_px)
+        if "odometry" in layers:
+            self._draw_odometry(canvas, state)
+        if "robot" in layers:
+            self._draw_robot(canvas, robot_px)
+        if "forces" in layers:
+            self._draw_forces(canvas, state, image_from_robot)
+        if "camera" in layers and self._sketch.camera_wedge is not None:
+            self._draw_camera(canvas, robot_px)
+        points_robot = self._points_robot(state)
+        if "vectors" in layers and len(self._points_field):
+            self._draw_vectors(canvas, centre_px)
+        if "points" in layers and len(self._points_field):
+            self._draw_points(canvas, state, points_robot)
+        if "axes" in layers:
+            self._draw_axes(canvas, robot_px)
+        if "hud" in layers:
+            self._hud.dynamic(out, state, field_from_robot, self._points_field, points_robot)
+        return out
+
+    # ------------------------------------------------------------- background
+    def _draw_background(self) -> np.ndarray:
+        layout, sizes = self.layout, self.sizes
+        img = np.empty(self.shape, dtype=np.uint8)
+        img[:, : layout.panel_x] = style.OFF_FIELD
+        img[:, layout.panel_x:] = style.PANEL
+        square = img[:, : layout.panel_x]
+        if "field" in self.layers:
+            self._draw_field(square)
+            for i, obstacle in enumerate(self.trajectory.config.field.obstacles):
+                if not obstacle.movable:
+                    self._draw_obstacle(square, i, (obstacle.x, obstacle.y, obstacle.heading))
+        if "axes" in self.layers:
+            self._draw_field_axes(square)
+        if "hud" in self.layers:
+            self._hud.static(img)
+        img[:, layout.panel_x - max(1, sizes.thin)] = style.PANEL_RULE
+        return img
+
+    def _draw_field(self, img: np.ndarray) -> None:
+        field = self.trajectory.config.field
+        half = field.half_size
+        to_px = self.layout.to_pixels
+        if field.walls:
+            w = field.wall_thickness
+            outer = to_fixed(to_px([(-half - w, -half - w), (half + w, -half - w), (half + w, half + w),
+                                    (-half - w, half + w)]))
+            draw.fill(img, outer, style.WALL)
+            draw.polyline(img, outer, style.WALL_EDGE, self.sizes.thin)
+        n = max(1, int(math.ceil(field.size / TILE - 1e-9)))
+        for i in range(n):
+            for j in range(n):
+                x0, y0 = -half + i * TILE, -half + j * TILE
+                x1, y1 = min(x0 + TILE, half), min(y0 + TILE, half)
+                corners = to_fixed(to_px([(x0, y0), (x1, y0), (x1, y1), (x0, y1)]))
+                draw.fill(img, corners, style.TILE_A if (i + j) % 2 == 0 else style.TILE_B)
+        for i in range(1, n):
+            a = -half + i * TILE
+            for p, q in (((a, -half), (a, half)), ((-half, a), (half, a))):
+                ends = to_fixed(to_px([p, q]))
+                draw.segment(img, ends[0], ends[1], style.TILE_SEAM, self.sizes.thin)
+        if field.walls:
+            inner = to_fixed(to_px([(-half, -half), (half, -half), (half, half), (-half, half)]))
+            draw.polyline(img, inner, style.WALL_EDGE, self.sizes.thin)
+
+    def _draw_obstacle(self, img: np.ndarray, index: int, pose: tuple[float, float, float] | np.ndarray) -> None:
+        obstacle = self.trajectory.config.field.obstacles[index]
+        field_from_obstacle = _pose_matrix(*pose)
+        outline = self._outlines[index]
+        if outline.shape[0] < 2:
+            return
+        pts = to_fixed(apply_homogeneous(self.layout.image_from_field @ field_from_obstacle, outline))
+        fill, edge = (style.ELEMENT, style.ELEMENT_EDGE) if obstacle.movable else (style.OBSTACLE, style.OBSTACLE_EDGE)
+        draw.fill(img, pts, fill)
+        draw.polyline(img, pts, edge, self.sizes.thin)
+        if obstacle.movable:
+            # A tick from the centre shows the element turning.
+            ends = to_fixed(apply_homogeneous(self.layout.image_from_field @ field_from_obstacle,
+                                              np.array([(0.0, 0.0), (0.6 * np.abs(outline[:, 0]).max(), 0.0)])))
+            draw.segment(img, ends[0], ends[1], edge, self.sizes.thin)
+
+    def _draw_field_axes(self, img: np.ndarray) -> None:
+        length = 0.14 * self.trajectory.config.field.size
+        pts = to_fixed(self.layout.to_pixels([(0.0, 0.0), (length, 0.0), (0.0, length)]))
+        self._axis_pair(img, pts, ("x_f", "y_f"), self.sizes.line + 1)
+
+    # ------------------------------------------------------------------ layers
+    def _axis_pair(self, img: np.ndarray, pts: np.ndarray, labels: tuple[str, str], thickness: int,
+                   small: bool = False) -> None:
+        head = (5.0 if small else 7.0) * self.sizes.k
+        draw.arrow(img, pts[0], pts[1], style.AXIS_X, thickness, head)
+        draw.arrow(img, pts[0], pts[2], style.AXIS_Y, thickness, head)
+        scale, th = self.sizes.label_scale * (0.8 if small else 1.0), self.sizes.text_thickness
+        for tip, label, colour in ((pts[1], labels[0], style.AXIS_X_TEXT), (pts[2], labels[1], style.AXIS_Y_TEXT)):
+            direction = (tip - pts[0]).astype(float)
+            direction /= max(float(np.hypot(*direction)), 1.0)
+            w, h = draw.label_size([label], scale, th)
+            cx, cy = tip / ONE + direction * (0.5 * max(w, h) + 2)
+            draw.label(img, [(label, colour)], (int(cx - w / 2), int(cy - h / 2)), scale, th)
+
+    def _draw_movable(self, img: np.ndarray, state: FrameState) -> None:
+        for i in self._movable:
+            self._draw_obstacle(img, i, state.obstacle_poses[i])
+
+    def _draw_trail(self, img: np.ndarray, state: FrameState, centre_px: np.ndarray) -> None:
+        path = np.concatenate([self._trail_px[: state.row + 1], centre_px[None, :]])
+        if path.shape[0] >= 2:
+            draw.polyline(img, path, style.TRAIL, self.sizes.line, closed=False)
+
+    def _draw_odometry(self, img: np.ndarray, state: FrameState) -> None:
+        image_from_estimate = self.layout.image_from_field @ _pose_matrix(*state.odometry)
+        sketch = self._sketch
+        pts = to_fixed(apply_homogeneous(image_from_estimate, sketch.points[sketch.chassis]))
+        draw.blend_poly(img, pts, style.ODOMETRY, 0.55, filled=False, thickness=self.sizes.line)
+        heading = to_fixed(apply_homogeneous(image_from_estimate, sketch.points[sketch.axes][:2]))
+        draw.segment(img, heading[0], heading[1], style.ODOMETRY, self.sizes.thin)
+
+    def _draw_robot(self, img: np.ndarray, px: np.ndarray) -> None:
+        sketch, sizes = self._sketch, self.sizes
+        chassis = px[sketch.chassis]
+        draw.fill(img, chassis, style.CHASSIS)
+        wheels = px[sketch.wheels]
+        for i in range(4):
+            draw.fill(img, wheels[4 * i: 4 * i + 4], style.WHEEL)
+        rollers = px[sketch.rollers]
+        for a, b in zip(rollers[0::2], rollers[1::2]):
+            draw.segment(img, a, b, style.ROLLER, sizes.thin)
+        draw.polyline(img, chassis, style.CHASSIS_EDGE, sizes.line)
+        draw.fill(img, px[sketch.front], style.FRONT)
+
+    def _draw_forces(self, img: np.ndarray, state: FrameState, image_from_robot: np.ndarray) -> None:
+        sketch, sizes = self._sketch, self.sizes
+        ends = to_fixed(apply_homogeneous(image_from_robot, np.concatenate(
+            [sketch.wheel_centres, sketch.force_tips(state.wheel_forces)])))
+        radius = self.layout.metres_to_pixels(1.6 * self.trajectory.config.robot.wheel_radius)
+        for i in range(4):
+            if state.slip[i]:
+                draw.circle(img, ends[i], radius, style.SLIP, sizes.line)
+            draw.arrow(img, ends[i], ends[4 + i], style.FORCE, sizes.line, 8.0 * sizes.k)
+
+    def _draw_camera(self, img: np.ndarray, px: np.ndarray) -> None:
+        sketch, sizes = self._sketch, self.sizes
+        wedge = px[sketch.camera_wedge]
+        draw.blend_poly(img, wedge, style.CAMERA, 0.16, filled=True)
+        draw.polyline(img, wedge, style.CAMERA, sizes.thin)
+        axes = px[sketch.camera_axes]
+        self._axis_pair(img, axes, ("x_c", "y_c"), sizes.thin, small=True)
+
+    def _points_robot(self, state: FrameState) -> np.ndarray:
+        """Tracked points in the robot frame (P, 2), m, through robot_from_field at this frame's pose.
+
+        At row times this is the recorded `points_robot`; between rows it follows the
+        interpolated pose, so labels agree with the vectors drawn.
+        """
+        if not len(self._points_field):
+            return np.zeros((0, 2))
+        robot_from_field = Pose(*map(float, state.pose)).robot_from_field().matrix
+        return apply_homogeneous(np.asarray(robot_from_field, dtype=float), self._points_field)
+
+    def _draw_vectors(self, img: np.ndarray, centre_px: np.ndarray) -> None:
+        sizes = self.sizes
+        origin = to_fixed(self.layout.to_pixels([(0.0, 0.0)]))[0]
+        head = 10.0 * sizes.k
+        draw.arrow(img, origin, centre_px, style.FIELD_VECTOR, sizes.line, head)
+        for p in self._points_px:
+            draw.arrow(img, origin, p, style.FIELD_POINT_VECTOR, sizes.line, head)
+            draw.arrow(img, centre_px, p, style.ROBOT_VECTOR, sizes.line, head)
+
+    def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray) -> None:
+        sizes = self.sizes
+        units = self.trajectory.config.units
+        scale, th = sizes.label_scale, sizes.text_thickness
+        square = self.layout.height
+        for k, (point, p_px) in enumerate(zip(self.trajectory.config.points, self._points_px)):
+            seen = state.points_in_view is not None and bool(state.points_in_view[k])
+            draw.circle(img, p_px, 5.0 * sizes.k, style.POINT, -1)
+            if seen:
+                draw.circle(img, p_px, 9.0 * sizes.k, style.CAMERA, sizes.line)
+            fx, fy = units.length_from_si(self._points_field[k])
+            rx, ry = units.length_from_si(points_robot[k])
+            lines = [(point.name, style.TEXT), (f"f_p = ({number(fx)}, {number(fy)})", style.FIELD_POINT_TEXT),
+                     (f"r_p = ({number(rx)}, {number(ry)})", style.ROBOT_VECTOR_TEXT)]
+            width, height = draw.label_size([s for s, _ in lines], scale, th)
+            x = int(p_px[0] / ONE + 10 * sizes.k)
+            y = int(p_px[1] / ONE - height / 2)
+            # Keep the label inside the field square: flip it to the point's left near the edge.
+            if x + width > square - 2:
+                x = int(p_px[0] / ONE - 10 * sizes.k) - width
+            y = min(max(y, 2), square - height - 2)
+            draw.label(img, lines, (x, y), scale, th)
+
+    def _draw_axes(self, img: np.ndarray, px: np.ndarray) -> None:
+        self._axis_pair(img, px[self._sketch.axes], ("x_r", "y_r"), self.sizes.line)
