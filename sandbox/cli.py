@@ -164,6 +164,10 @@ def _safe_dir_name(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "scenario"
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
 def _fmt(x: float) -> str:
     text = f"{x:.3f}".rstrip("0").rstrip(".")
     return "0" if text in ("-0", "") else text
@@ -399,8 +403,8 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             problems.extend(err.problems)
             continue
         print(
-            f"ok  {path}: {config.name}, {len(config.commands)} commands, up to {_fmt(config.end_time)} s, "
-            f"{sum(len(e.targets) for e in config.expect)} expectations"
+            f"ok  {path}: {config.name}, {_count(len(config.commands), 'command')}, up to {_fmt(config.end_time)} s, "
+            f"{_count(sum(len(e.targets) for e in config.expect), 'expectation')}"
         )
     if problems:
         raise ScenarioError(problems)

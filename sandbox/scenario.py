@@ -28,6 +28,7 @@ or inside the action's inline table -- not both.
 from __future__ import annotations
 
 import difflib
+import json
 import math
 import os
 import re
@@ -128,7 +129,9 @@ def _show(value: Any, depth: int) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        # TOML's basic-string escapes; anything unprintable too, so a message stays on one line.
+        text = json.dumps(value, ensure_ascii=False)
+        return "".join(c if c.isprintable() else f"\\u{ord(c):04x}" for c in text)
     if isinstance(value, float):
         if math.isnan(value):
             return "nan"
@@ -138,11 +141,16 @@ def _show(value: Any, depth: int) -> str:
     if isinstance(value, int):
         return str(value)
     if isinstance(value, Mapping):
-        inner = ", ".join(f"{k} = {_show(v, depth + 1)}" for k, v in list(value.items())[:8])
+        inner = ", ".join(f"{_bare_or_quoted(k)} = {_show(v, depth + 1)}" for k, v in list(value.items())[:8])
         return "{ " + inner + " }" if inner else "{}"
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_show(v, depth + 1) for v in list(value)[:8]) + ("]" if len(value) <= 8 else ", ...]")
     return str(value)
+
+
+def _bare_or_quoted(key: Any) -> str:
+    key = str(key)
+    return key if re.fullmatch(r"[A-Za-z0-9_-]+", key) else _show(key, 0)
 
 
 def _fmt(x: float) -> str:
@@ -183,8 +191,11 @@ class _Ctx:
         self.problems: list[Problem] = []
 
     def _from_set(self, path: str) -> bool:
+        if not path:
+            return False
         for s in self.set_paths:
-            if path == s or path.startswith((s + ".", s + "[")):
+            # The error is about the overridden key, or about a table the override changed.
+            if path == s or path.startswith((s + ".", s + "[")) or s.startswith((path + ".", path + "[")):
                 return True
         return False
 
@@ -196,9 +207,9 @@ class _Ctx:
 
     def keys(self, table: Mapping[str, Any], path: str, allowed: Iterable[str]) -> None:
         allowed = tuple(allowed)
-        for key in table:
+        for key, value in table.items():
             if key not in allowed:
-                self.error(_join(path, key), _suggest(str(key), allowed))
+                self.error(_join(path, key), f"{_suggest(str(key), allowed)} (got {show(value)})")
 
     def table(self, parent: Mapping[str, Any], path: str, key: str) -> dict[str, Any] | None:
         """parent[key] as a table, {} when absent, None (after an error) when not a table."""

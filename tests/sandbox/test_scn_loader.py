@@ -1,0 +1,460 @@
+"""Scenario loader: defaults, units, overrides and every kind of bad input, message pinned."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from sandbox.config import (
+    INCH,
+    DriveCommand,
+    FieldConfig,
+    GotoCommand,
+    PowerCommand,
+    RenderConfig,
+    RobotConfig,
+    SimConfig,
+    WaitCommand,
+)
+from sandbox.scenario import (
+    ScenarioError,
+    apply_overrides,
+    bundled_scenarios,
+    load_scenario,
+    load_scenario_text,
+    parse_set_option,
+)
+
+MINIMAL = """
+[robot]
+start = { x = 24, y = 36, heading = 90 }
+
+[[commands]]
+wait = 2
+"""
+
+
+def errors(text: str, source: str = "demo.toml", **kw) -> list[str]:
+    with pytest.raises(ScenarioError) as info:
+        load_scenario_text(text, source=source, **kw)
+    return str(info.value).splitlines()
+
+
+# ----------------------------------------------------------------------------- defaults
+
+
+def test_minimal_file_gets_every_default():
+    cfg = load_scenario_text(MINIMAL, source="mini.toml")
+    assert cfg.name == "mini"
+    assert cfg.source == "mini.toml"
+    assert cfg.units.length == "in" and cfg.units.angle == "deg"
+    assert cfg.sim == SimConfig()
+    assert cfg.field == FieldConfig()
+    assert cfg.render == RenderConfig()
+    assert cfg.duration is None and cfg.end_time == 2.0
+    assert cfg.seed == 0 and cfg.points == () and cfg.expect == ()
+    robot = cfg.robot
+    defaults = RobotConfig()
+    assert robot.zero_power == defaults.zero_power
+    for key in ("mass", "length", "width", "wheel_radius", "half_track", "half_wheelbase", "friction"):
+        assert getattr(robot, key) == pytest.approx(getattr(defaults, key), rel=1e-12), key
+    assert robot.motor == defaults.motor
+    assert robot.camera is None
+    assert (robot.start.x, robot.start.y) == pytest.approx((24 * INCH, 36 * INCH))
+    assert robot.start.theta == pytest.approx(math.pi / 2)
+    assert cfg.commands == (WaitCommand(duration=2.0),)
+
+
+def test_name_defaults_to_file_stem(tmp_path):
+    path = tmp_path / "my-run.toml"
+    path.write_text(MINIMAL)
+    assert load_scenario(path).name == "my-run"
+
+
+def test_each_command_kind_and_modifier_placement():
+    cfg = load_scenario_text(
+        """
+        [[commands]]
+        power = [1, -1, 0.5, 0]
+        duration = 0.5
+        [[commands]]
+        drive = { forward = 0.5, strafe = -0.25, turn = 1, frame = "field" }
+        duration = 1
+        [[commands]]
+        drive = { forward = 0.5, duration = 1.5 }
+        frame = "field"
+        [[commands]]
+        goto = { x = 12, y = -6, heading = 45, timeout = 3 }
+        tolerance = { position = 0.25, heading = 1 }
+        [[commands]]
+        goto = { x = 0, y = 0, heading = 0 }
+        tolerance = 2
+        """
+    )
+    power, drive, drive2, goto, goto2 = cfg.commands
+    assert power == PowerCommand(powers=(1.0, -1.0, 0.5, 0.0), duration=0.5)
+    assert drive == DriveCommand(forward=0.5, strafe=-0.25, turn=1.0, frame="field", duration=1.0)
+    assert drive2 == DriveCommand(forward=0.5, frame="field", duration=1.5)
+    assert isinstance(goto, GotoCommand)
+    assert (goto.x, goto.y, goto.heading) == pytest.approx((12 * INCH, -6 * INCH, math.radians(45)))
+    assert goto.timeout == 3.0
+    assert goto.position_tolerance == pytest.approx(0.25 * INCH)
+    assert goto.heading_tolerance == pytest.approx(math.radians(1))
+    assert goto2.position_tolerance == pytest.approx(2 * INCH)
+    assert goto2.heading_tolerance == pytest.approx(GotoCommand(0, 0, 0).heading_tolerance)
+    assert cfg.end_time == pytest.approx(0.5 + 1 + 1.5 + 3 + 5)
+
+
+def test_presets_and_explicit_keys_override_them():
+    cfg = load_scenario_text(
+        """
+        [robot]
+        preset = "compact"
+        mass = 9.5
+        [robot.motor]
+        preset = "gobilda-5203-435"
+        voltage = 13
+        [[commands]]
+        wait = 1
+        """
+    )
+    from sandbox.presets import motor_preset, robot_preset
+
+    compact, m435 = robot_preset("compact"), motor_preset("gobilda-5203-435")
+    assert cfg.robot.mass == 9.5
+    assert cfg.robot.wheel_radius == compact.wheel_radius
+    assert cfg.robot.motor.free_speed_rpm == m435.free_speed_rpm
+    assert cfg.robot.motor.voltage == 13.0
+
+
+# ----------------------------------------------------------------------------- units
+
+
+METRIC = """
+name = "u"
+duration = 3
+[units]
+length = "m"
+angle = "rad"
+[field]
+size = 3.6576
+[[field.obstacles]]
+shape = "box"
+x = 0.6096
+y = -0.3048
+heading = 0.5235987755982988
+width = 0.127
+height = 0.254
+[robot]
+length = 0.4572
+width = 0.4064
+wheel_radius = 0.0508
+half_track = 0.1778
+half_wheelbase = 0.1524
+start = { x = -0.6096, y = 0.3048, heading = 1.5707963267948966 }
+[robot.camera]
+x = 0.2032
+heading = 0.7853981633974483
+fov = 1.0471975511965976
+[[points]]
+name = "p"
+x = -1.2192
+y = 0.6096
+[[commands]]
+goto = { x = 0.3048, y = 0.6096, heading = 3.141592653589793, tolerance = { position = 0.0127, heading = 0.03490658503988659 } }
+[[expect]]
+x = 0.3048
+heading = 3.141592653589793
+vx = 0.0254
+omega = 0.017453292519943295
+p_robot_x = 0.0254
+tolerance = { position = 0.0254, heading = 0.017453292519943295 }
+"""
+
+IMPERIAL = """
+name = "u"
+duration = 3
+[field]
+size = 144
+[[field.obstacles]]
+shape = "box"
+x = 24
+y = -12
+heading = 30
+width = 5
+height = 10
+[robot]
+length = 18
+width = 16
+wheel_radius = 2
+half_track = 7
+half_wheelbase = 6
+start = { x = -24, y = 12, heading = 90 }
+[robot.camera]
+x = 8
+heading = 45
+fov = 60
+[[points]]
+name = "p"
+x = -48
+y = 24
+[[commands]]
+goto = { x = 12, y = 24, heading = 180, tolerance = { position = 0.5, heading = 2 } }
+[[expect]]
+x = 12
+heading = 180
+vx = 1
+omega = 1
+p_robot_x = 1
+tolerance = { position = 1, heading = 1 }
+"""
+
+
+def _flatten(obj, prefix=""):
+    """Every number in a config, by attribute path (dataclasses, tuples, Pose)."""
+    import dataclasses
+
+    if dataclasses.is_dataclass(obj):
+        names = [f.name for f in dataclasses.fields(obj)]
+    elif hasattr(obj, "theta") and hasattr(obj, "x"):
+        names = ["x", "y", "theta"]
+    elif isinstance(obj, tuple):
+        out = {}
+        for i, v in enumerate(obj):
+            out.update(_flatten(v, f"{prefix}[{i}]"))
+        return out
+    else:
+        return {prefix: obj}
+    out = {}
+    for n in names:
+        if n in ("source", "units"):
+            continue
+        out.update(_flatten(getattr(obj, n), f"{prefix}.{n}"))
+    return out
+
+
+def test_metres_and_radians_equal_inches_and_degrees():
+    metric = _flatten(load_scenario_text(METRIC))
+    imperial = _flatten(load_scenario_text(IMPERIAL))
+    assert metric.keys() == imperial.keys()
+    for key, value in imperial.items():
+        if isinstance(value, float):
+            assert metric[key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
+        else:
+            assert metric[key] == value, key
+
+
+@pytest.mark.parametrize("unit, per_metre", [("ft", 1 / 0.3048), ("cm", 100.0), ("mm", 1000.0)])
+def test_other_length_units(unit, per_metre):
+    cfg = load_scenario_text(f'[units]\nlength = "{unit}"\n[robot]\nstart = {{ x = {per_metre}, y = 0 }}\n[[commands]]\nwait = 1\n')
+    assert cfg.robot.start.x == pytest.approx(1.0)
+
+
+# ----------------------------------------------------------------------------- overrides
+
+
+def test_set_option_values_parse_as_toml_else_string():
+    assert parse_set_option("robot.mass=10") == ("robot.mass", 10)
+    assert parse_set_option("field.walls=false") == ("field.walls", False)
+    assert parse_set_option("commands[0].power=[1, 1, 1, 1]") == ("commands[0].power", [1, 1, 1, 1])
+    assert parse_set_option("name=hello world") == ("name", "hello world")
+
+
+def test_overrides_apply_and_leave_the_input_alone():
+    data = {"robot": {"start": {"x": 1}}, "commands": [{"wait": 1}]}
+    new, paths = apply_overrides(data, {"robot.start.y": 2, "commands.0.wait": 3, "commands[1].wait": 4})
+    assert new == {"robot": {"start": {"x": 1, "y": 2}}, "commands": [{"wait": 3}, {"wait": 4}]}
+    assert data == {"robot": {"start": {"x": 1}}, "commands": [{"wait": 1}]}
+    assert paths == ("robot.start.y", "commands[0].wait", "commands[1].wait")
+
+
+def test_bad_override_values_name_set_and_the_key():
+    assert errors(MINIMAL, overrides={"robot.mass": -1}) == ["--set robot.mass: must be > 0 (got -1)"]
+    assert errors(MINIMAL, overrides={"robot.start.x": 100}) == [
+        "--set robot.start: the robot's 18 in x 18 in footprint, turned to its heading, reaches outside the "
+        "field (walls at ±72 in) (got { x = 100, y = 36, heading = 90 })"
+    ]
+    assert errors(MINIMAL, overrides={"robot.masss": 3}) == ["--set robot.masss: unknown key; did you mean 'mass'? (got 3)"]
+
+
+def test_bad_override_paths():
+    assert errors(MINIMAL, overrides={"commands[5].wait": 1}) == [
+        "--set commands[5]: index out of range (the array has 1 entries)"
+    ]
+    assert errors(MINIMAL, overrides={"robot..mass": 1}) == [
+        "--set robot..mass: is not a key path like robot.mass or commands[0].duration"
+    ]
+    assert errors(MINIMAL, overrides={"commands[0].wait.x": 1}) == [
+        "--set commands[0].wait.x: commands[0].wait is not a table (got 2)"
+    ]
+
+
+# ----------------------------------------------------------------------------- bad input, pinned
+
+
+CMD = "\n[[commands]]\nwait = 1\n"
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        pytest.param(
+            "[robot]\nmasss = 10" + CMD, ["demo.toml: robot.masss: unknown key; did you mean 'mass'? (got 10)"], id="unknown-key"
+        ),
+        pytest.param(
+            "colour = 1" + CMD,
+            ["demo.toml: colour: unknown key; valid keys here: commands, description, duration, expect, field, name, "
+             "points, render, robot, seed, sim, units (got 1)"],
+            id="unknown-key-no-near-match",
+        ),  # fmt: skip
+        pytest.param('[robot]\nmass = "heavy"' + CMD, ['demo.toml: robot.mass: must be a number (got "heavy")'], id="wrong-type"),
+        pytest.param("robot = 3" + CMD, ["demo.toml: robot: must be a table (got 3)"], id="table-type"),
+        pytest.param("[field]\nwalls = 1" + CMD, ["demo.toml: field.walls: must be true or false (got 1)"], id="bool-type"),
+        pytest.param("seed = 1.5" + CMD, ["demo.toml: seed: must be an integer (got 1.5)"], id="integer-type"),
+        pytest.param(
+            "[[commands]]\ngoto = { x = 1, y = 2 }\n",
+            ["demo.toml: commands[0].goto.heading: required key is missing"],
+            id="missing-required",
+        ),
+        pytest.param(
+            "[[commands]]\npower = [0, 0, 0, 0]\n", ["demo.toml: commands[0].duration: required key is missing"], id="missing-duration"
+        ),
+        pytest.param("[robot]\nmass = nan" + CMD, ["demo.toml: robot.mass: must be a finite number (got nan)"], id="nan"),
+        pytest.param("[robot]\nmass = -inf" + CMD, ["demo.toml: robot.mass: must be a finite number (got -inf)"], id="inf"),
+        pytest.param("[robot]\nmass = 0" + CMD, ["demo.toml: robot.mass: must be > 0 (got 0)"], id="mass-zero"),
+        pytest.param("[robot]\nwheel_radius = -2" + CMD, ["demo.toml: robot.wheel_radius: must be > 0 (got -2)"], id="radius"),
+        pytest.param("[field]\nsize = 0" + CMD, ["demo.toml: field.size: must be > 0 (got 0)"], id="size"),
+        pytest.param(
+            "[[commands]]\npower = [0, 1.5, 0, 0]\nduration = 1\n[[commands]]\nwait = 1\n[[commands]]\npower = [1, 1, -1.01, 1]\nduration = 1\n",
+            ["demo.toml: commands[0].power[1]: must be within [-1, 1] (got 1.5)",
+             "demo.toml: commands[2].power[2]: must be within [-1, 1] (got -1.01)"],
+            id="power-range",
+        ),  # fmt: skip
+        pytest.param(
+            "[[commands]]\npower = [1, 1, 1]\nduration = 1\n",
+            ["demo.toml: commands[0].power: must be an array of 4 powers [lf, lb, rb, rf] (got [1, 1, 1])"],
+            id="power-length",
+        ),
+        pytest.param(
+            "[[commands]]\nwait = 1\ngoto = { x = 0, y = 0, heading = 0 }\n",
+            ["demo.toml: commands[0]: needs exactly one of power, drive, goto, wait (got goto, wait)"],
+            id="two-actions",
+        ),
+        pytest.param(
+            "[[commands]]\nduration = 1\n",
+            ["demo.toml: commands[0]: needs exactly one of power, drive, goto, wait (got none)"],
+            id="no-action",
+        ),
+        pytest.param(
+            "[[commands]]\ndrive = { forward = 1, duration = 1 }\nduration = 2\n",
+            ["demo.toml: commands[0].drive.duration: given twice: here and as commands[0].duration; keep one"],
+            id="modifier-twice",
+        ),
+        pytest.param(
+            '[[commands]]\ndrive = { forward = 1 }\nframe = "world"\nduration = 1\n',
+            ['demo.toml: commands[0].frame: must be one of "robot", "field" (got "world")'],
+            id="frame",
+        ),
+        pytest.param(
+            "[robot]\nstart = { x = 65, y = 0, heading = 45 }" + CMD,
+            ["demo.toml: robot.start: the robot's 18 in x 18 in footprint, turned to its heading, reaches outside the "
+             "field (walls at ±72 in) (got { x = 65, y = 0, heading = 45 })"],
+            id="start-overlaps-wall-when-turned",
+        ),  # fmt: skip
+        pytest.param(
+            '[[field.obstacles]]\nshape = "circle"\nx = 70\ny = 0\nradius = 5' + CMD,
+            ["demo.toml: field.obstacles[0]: obstacle reaches outside the field (walls at ±72 in) (got x = 70, y = 0)"],
+            id="obstacle-outside",
+        ),
+        pytest.param(
+            '[[field.obstacles]]\nname = "post"\nx = 10\ny = 0\nwidth = 4\nheight = 4' + CMD,
+            ['demo.toml: robot.start: the robot\'s footprint overlaps obstacle "post" at the start (got { x = 0, y = 0, heading = 0 })'],
+            id="start-on-obstacle",
+        ),
+        pytest.param(
+            '[[field.obstacles]]\nshape = "box"\nx = 30\nradius = 3' + CMD,
+            ['demo.toml: field.obstacles[0].radius: does not apply to shape "box" (it takes width, height)',
+             "demo.toml: field.obstacles[0].width: required key is missing",
+             "demo.toml: field.obstacles[0].height: required key is missing"],
+            id="obstacle-shape-keys",
+        ),  # fmt: skip
+        pytest.param(
+            '[units]\nlength = "yd"\nangle = "degs"' + CMD,
+            ['demo.toml: units.length: must be one of "in", "ft", "m", "cm", "mm" (got "yd")',
+             'demo.toml: units.angle: must be one of "deg", "rad"; did you mean "deg"? (got "degs")'],
+            id="units",
+        ),  # fmt: skip
+        pytest.param(
+            '[robot]\npreset = "strafr"' + CMD,
+            ['demo.toml: robot.preset: unknown robot preset; did you mean "strafer"? '
+             '(known: "strafer", "strafer-435", "compact") (got "strafr")'],
+            id="preset",
+        ),  # fmt: skip
+        pytest.param(
+            '[[points]]\nname = "p"\nx = 1\ny = 2' + CMD + "[[expect]]\nat = 3\np_robot_z = 1\n",
+            ["demo.toml: expect[0].p_robot_z: unknown key; did you mean 'p_robot_y'? (got 1)",
+             "demo.toml: expect[0].at: must be within the run, [0, 1] s (got 3)",
+             "demo.toml: expect[0]: names nothing to check: add x, y, heading, vx, vy, omega or a point's <name>_robot_x/_y"],
+            id="expect",
+        ),  # fmt: skip
+        pytest.param(
+            '[render]\nlayers = ["trial", "hud"]' + CMD,
+            ['demo.toml: render.layers[0]: unknown layer; did you mean "trail"? known: field, robot, axes, camera, '
+             'points, vectors, forces, trail, odometry, hud (got "trial")'],
+            id="layers",
+        ),  # fmt: skip
+        pytest.param(
+            'name = "x"\n', ["demo.toml: commands: nothing to run: add at least one [[commands]] entry or a duration"], id="empty"
+        ),
+        pytest.param(
+            'name = "x"\n[robot\nmass = 1\n',
+            ["demo.toml: line 2, column 7: invalid TOML: Expected ']' at the end of a table declaration"],
+            id="toml-syntax",
+        ),
+        pytest.param('name = "x"\nmass = \n', ["demo.toml: line 2, column 8: invalid TOML: Invalid value"], id="toml-value"),
+    ],
+)
+def test_bad_input_message(text, expected):
+    assert errors(text) == expected
+
+
+def test_every_error_is_reported_not_just_the_first():
+    lines = errors(
+        """
+        [robot]
+        mass = -1
+        wheel_radius = "big"
+        frction = 0.9
+        [[commands]]
+        power = [2, 0, 0, 0]
+        duration = 0
+        """
+    )
+    assert lines == [
+        "demo.toml: robot.frction: unknown key; did you mean 'friction'? (got 0.9)",
+        "demo.toml: robot.mass: must be > 0 (got -1)",
+        'demo.toml: robot.wheel_radius: must be a number (got "big")',
+        "demo.toml: commands[0].power[0]: must be within [-1, 1] (got 2)",
+        "demo.toml: commands[0].duration: must be > 0 (got 0)",
+    ]
+
+
+def test_missing_file_and_unknown_bundled_name(tmp_path):
+    with pytest.raises(ScenarioError, match=r"no such file or bundled scenario"):
+        load_scenario(tmp_path / "nope.toml")
+    with pytest.raises(ScenarioError, match=r'did you mean the bundled "default"\?'):
+        load_scenario("defualt")
+    bad = tmp_path / "latin1.toml"
+    bad.write_bytes(b'name = "caf\xe9"\n')
+    with pytest.raises(ScenarioError, match=r"latin1.toml: is not UTF-8 text"):
+        load_scenario(bad)
+
+
+def test_bundled_scenarios_all_validate():
+    bundled = bundled_scenarios()
+    for name in ("default", "lecture-translation", "lecture-rotation", "lecture-combined", "full-power-forward"):
+        assert name in bundled
+    for name in bundled:
+        cfg = load_scenario(name)
+        assert cfg.name == name
