@@ -27,9 +27,13 @@ PREMADE = 24
 """Distinct pre-made frames cycled in the encoder-only run (memory stays small)."""
 
 
+DEFAULT_SCENARIO = "default"
+"""The bundled demo `sandbox run` plays with no arguments."""
+
+
 def default_trajectory() -> Trajectory:
-    """The bundled default scenario, simulated (needs the physics and the scenario loader)."""
-    from sandbox.scenario import DEFAULT_SCENARIO, load_scenario
+    """The bundled default scenario, simulated."""
+    from sandbox.scenario import load_scenario
     from sandbox.simulation import Simulation
 
     return Simulation(load_scenario(DEFAULT_SCENARIO)).run()

@@ -85,7 +85,8 @@ def label(
     ys, xs = slice(max(y0, 0), min(y0 + height, h)), slice(max(x0, 0), min(x0 + width, w))
     roi = img[ys, xs]
     if roi.size:
-        roi[:] = (roi * (1.0 - alpha) + np.array(TEXT_OUTLINE) * alpha).astype(np.uint8)
+        # Darken towards the outline grey in place: roi * (1 - alpha) + grey * alpha.
+        cv2.convertScaleAbs(roi, dst=roi, alpha=1.0 - alpha, beta=TEXT_OUTLINE[0] * alpha)
     y = y0 + pad + line_h
     for (s, colour) in lines:
         cv2.putText(img, s, (x0 + pad, y), FONT, scale, colour, thickness, AA)

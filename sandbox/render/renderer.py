@@ -92,6 +92,10 @@ class Renderer:
         self._trail_px = to_fixed(self.layout.to_pixels(self._sampler.poses[:, :2]))
         self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes)
         self._background = self._draw_background()
+        # The trail up to the last row drawn, baked onto a copy of the background; frames
+        # asked for in time order only add the new segments (see `_trail_base`).
+        self._trail_canvas: np.ndarray | None = None
+        self._trail_row = 0
 
     # ----------------------------------------------------------------- public
     @property
@@ -117,9 +121,9 @@ class Renderer:
 
     def draw_into(self, out: np.ndarray, t: float) -> np.ndarray:
         """Draw the frame for time `t` into `out` (H, W, 3) uint8, reusing its memory."""
-        np.copyto(out, self._background)
         state = self._sampler.at(t)
         layers = self.layers
+        np.copyto(out, self._trail_base(state.row) if "trail" in layers else self._background)
         field_from_robot = _pose_matrix(*state.pose)
         image_from_robot = self.layout.image_from_field @ field_from_robot
         robot_px = to_fixed(apply_homogeneous(image_from_robot, self._sketch.points))
@@ -127,10 +131,10 @@ class Renderer:
 
         # Field layers draw into a view of the field square, so nothing spills onto the HUD.
         canvas = out[:, : self.layout.panel_x]
+        if "trail" in layers:
+            self._draw_trail_tip(canvas, state, centre_px)
         if "field" in layers:
             self._draw_movable(canvas, state)
-        if "trail" in layers:
-            self._draw_trail(canvas, state, centre_px)
         if "odometry" in layers:
             self._draw_odometry(canvas, state)
         if "robot" in layers:
@@ -234,10 +238,25 @@ class Renderer:
         for i in self._movable:
             self._draw_obstacle(img, i, state.obstacle_poses[i])
 
-    def _draw_trail(self, img: np.ndarray, state: FrameState, centre_px: np.ndarray) -> None:
-        path = np.concatenate([self._trail_px[: state.row + 1], centre_px[None, :]])
-        if path.shape[0] >= 2:
-            draw.polyline(img, path, style.TRAIL, self.sizes.line, closed=False)
+    def _trail_base(self, row: int) -> np.ndarray:
+        """The background with the trail drawn through rows 0 .. `row`.
+
+        A long trail is the costliest thing in a frame, so it is drawn once, segment by
+        segment as the video advances; going back in time starts it afresh.
+        """
+        if self._trail_canvas is None or row < self._trail_row:
+            self._trail_canvas = self._background.copy()
+            self._trail_row = 0
+        if row > self._trail_row:
+            path = self._trail_px[self._trail_row: row + 1]
+            draw.polyline(self._trail_canvas[:, : self.layout.panel_x], path, style.TRAIL, self.sizes.line,
+                          closed=False)
+            self._trail_row = row
+        return self._trail_canvas
+
+    def _draw_trail_tip(self, img: np.ndarray, state: FrameState, centre_px: np.ndarray) -> None:
+        """The piece of trail from the last row to the robot's interpolated position."""
+        draw.segment(img, self._trail_px[state.row], centre_px, style.TRAIL, self.sizes.line)
 
     def _draw_odometry(self, img: np.ndarray, state: FrameState) -> None:
         image_from_estimate = self.layout.image_from_field @ _pose_matrix(*state.odometry)
