@@ -183,7 +183,6 @@ def format_final(config: ScenarioConfig, final: dict[str, float]) -> str:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from sandbox.atomic import atomic_path
     from sandbox.expect import evaluate_expectations, final_state, format_table, write_summary
     from sandbox.testing import simulate
 
@@ -216,8 +215,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     results = evaluate_expectations(trajectory)
 
     written = []
-    with atomic_path(out / "trajectory.csv") as tmp:
-        trajectory.write_csv(tmp)
+    trajectory.write_csv(out / "trajectory.csv")  # atomic itself
     written.append(out / "trajectory.csv")
     written.append(write_summary(out / "summary.json", trajectory, results))
     if not args.no_video:
@@ -356,10 +354,10 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return EXIT_FAILED if n_fail or n_err else EXIT_OK
 
 
-def _rounded(value: float) -> float:
+def _rounded(value: float) -> float | int:
     # 4 decimals: well below any sensible tolerance in in/ft/m/cm/mm and deg/rad.
     v = round(float(value), 4)
-    return 0.0 if v == 0 else v
+    return int(v) if v.is_integer() else v
 
 
 def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) -> bool:

@@ -109,15 +109,13 @@ def _interp(t: np.ndarray, values: np.ndarray, time: float) -> float:
 def values_at(trajectory: Trajectory, time: float) -> dict[str, float]:
     """Every expectable quantity at `time` (s, clamped to the run), SI.
 
-    Pose, twist and tracked points come from `Trajectory.sample`; wheel odometry and
-    the named obstacles' poses are interpolated from the trajectory's arrays.
+    Pose, twist, wheel odometry (odo_x, odo_y, odo_heading) and tracked points come
+    from `Trajectory.sample`; the named obstacles' poses (`<name>_x`, `_y`, `_heading`,
+    as in the CSV) are interpolated from the trajectory's arrays.
     """
     t = np.asarray(trajectory.t, dtype=float)
     time = float(min(max(time, float(t[0])), float(t[-1])))
     out = {k: float(v) for k, v in trajectory.sample(time).items() if isinstance(v, (int, float, np.floating))}
-    odo = np.asarray(trajectory.odometry, dtype=float)
-    for i, key in enumerate(("odometry_x", "odometry_y", "odometry_heading")):
-        out[key] = _interp(t, odo[:, i], time)
     poses = np.asarray(trajectory.obstacle_poses, dtype=float)
     for k, ob in enumerate(trajectory.config.field.obstacles):
         if ob.name and poses.ndim == 3 and k < poses.shape[1]:
@@ -208,6 +206,8 @@ def write_summary(path: str | os.PathLike[str], trajectory: Trajectory, results:
 def _num(x: float) -> str:
     if not math.isfinite(x):
         return str(x)
+    if abs(x) < 5e-7:  # round-off, not a measurement: -4.37e-15 in reads as 0
+        return "0"
     if abs(x) >= 1e5 or (0 < abs(x) < 1e-3):
         return f"{x:.3g}"
     text = f"{x:.3f}".rstrip("0").rstrip(".")

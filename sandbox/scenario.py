@@ -437,7 +437,7 @@ _OBSTACLE_KEYS = ("shape", "name", "x", "y", "heading", "width", "height", "radi
 _ACTIONS = ("power", "drive", "goto", "wait")
 _MODIFIERS = {"power": ("duration",), "drive": ("duration", "frame"), "goto": ("timeout", "tolerance"), "wait": ()}
 _POSE_KEYS = ("x", "y", "heading", "vx", "vy", "omega")
-_ODOMETRY_KEYS = ("odometry_x", "odometry_y", "odometry_heading")
+_ODOMETRY_KEYS = ("odo_x", "odo_y", "odo_heading")
 
 
 def expectation_keys(points: Iterable[str] = (), obstacles: Iterable[str] = ()) -> tuple[str, ...]:
@@ -458,7 +458,7 @@ def expectation_keys(points: Iterable[str] = (), obstacles: Iterable[str] = ()) 
 def quantity_kind(key: str) -> str:
     """"length", "angle", "speed" or "rate": how an expectation key converts to SI.
 
-    >>> quantity_kind("p_robot_x"), quantity_kind("omega"), quantity_kind("odometry_heading")
+    >>> quantity_kind("p_robot_x"), quantity_kind("omega"), quantity_kind("odo_heading")
     ('length', 'rate', 'angle')
     """
     if key in ("vx", "vy"):
@@ -1057,7 +1057,8 @@ class _Loader:
                 kind = quantity_kind(key)
                 targets.append((key, self.L(v) if kind in ("length", "speed") else self.A(v)))
             if not any(k in t for k in keys):
-                ctx.error(p, "names nothing to check: add x, y, heading, vx, vy, omega or a point's <name>_robot_x/_y")
+                ctx.error(p, "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
+                    "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading")
                 continue
             if at is None or pos_tol is None or head_tol is None or len(targets) != sum(k in t for k in keys):
                 continue

@@ -395,7 +395,8 @@ CMD = "\n[[commands]]\nwait = 1\n"
             '[[points]]\nname = "p"\nx = 1\ny = 2' + CMD + "[[expect]]\nat = 3\np_robot_z = 1\n",
             ["demo.toml: expect[0].p_robot_z: unknown key; did you mean 'p_robot_y'? (got 1)",
              "demo.toml: expect[0].at: must be within the run, [0, 1] s (got 3)",
-             "demo.toml: expect[0]: names nothing to check: add x, y, heading, vx, vy, omega or a point's <name>_robot_x/_y"],
+             "demo.toml: expect[0]: names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
+             "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading"],
             id="expect",
         ),  # fmt: skip
         pytest.param(
