@@ -136,17 +136,11 @@ class Simulation:
         if self._end_steps is not None and target > self._end_steps:
             target, on_tick = self._end_steps, False
         drive = self.drivetrain
-        space_step = self.world.space.step
-        dt = drive.dt
+        drive_step = drive.step
         slip_seen = self._slip_since_row
-        apply_forces, sense, slip = drive.apply_forces, drive.sense, drive.slip
         for _ in range(target - self._steps):
-            apply_forces()
-            space_step(dt)
-            sense()
-            if slip[0] or slip[1] or slip[2] or slip[3]:
-                for i in range(4):
-                    slip_seen[i] = slip_seen[i] or slip[i]
+            if drive_step():
+                slip_seen[:] = [a or b for a, b in zip(slip_seen, drive.slip)]
         self._steps = target
         if on_tick:
             self._tick += 1

@@ -25,9 +25,11 @@ M = diag(m, m, I) (semi-implicit Euler, as pymunk integrates):
 
 The 4x4 matrix is constant, so it is inverted once. xi_rot is the twist rotated into the
 body frame of the end of the step (pymunk moves the body with its old velocity before it
-applies forces); the forces are applied in that same frame, so the prediction matches
-pymunk's integration to rounding and a gripping wheel's encoder sees exactly the ground
-it rolls over. Where a required |tau_i| exceeds the traction cap mu N_i r / sqrt(2), the
+applies forces). Driving without turning, the prediction matches pymunk's integration to
+rounding, so a gripping wheel's encoder sees exactly the ground it rolls over. Turning,
+the forces (applied in the frame at the start of the step) turn by omega*dt before the
+frame they are predicted in; that second-order mismatch, about dt^2 omega |a|, is what
+the next step's solve corrects. Where a required |tau_i| exceeds the traction cap mu N_i r / sqrt(2), the
 cap binds: a projected Gauss-Seidel pass clamps those wheels at the cap (sliding friction,
 opposing the slip) and re-solves the others with them held. A clamped wheel slips: its
 speed follows its own dynamics, so it spins up under a hard start or against a wall and
@@ -75,7 +77,7 @@ def _positive(value: float, what: str) -> float:
 class Drivetrain:
     """The chassis body and the four wheels' state; mutable, one per simulation.
 
-    Call :meth:`apply_forces` before each ``space.step(dt)`` and :meth:`sense` right after.
+    :meth:`step` advances the whole space by one physics step (it calls ``space.step``).
     Everything inside those two runs on plain Python floats precomputed here, because
     numpy calls on 3-vectors cost microseconds each and this runs at the physics rate.
     """
@@ -85,7 +87,7 @@ class Drivetrain:
         "_h", "_ainv", "_a", "_fx", "_fy", "_px", "_py", "_cap", "_tau_stall", "_inv_free",
         "_friction", "_brake", "_inv_j",
         "powers", "wheel_speeds", "wheel_angles", "ground_torques", "motor_torques", "slip",
-        "vx", "vy", "omega",
+        "vx", "vy", "omega", "_slipped", "_coasting", "_space_step", "_apply", "_unit_forces", "_points",
     )
 
     def __init__(self, robot: RobotConfig, space: pymunk.Space, dt: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
@@ -142,7 +144,13 @@ class Drivetrain:
         self.motor_torques = [0.0, 0.0, 0.0, 0.0]
         self.slip = [False, False, False, False]
         self.vx = self.vy = self.omega = 0.0
-        self.sense()
+        self._slipped = False
+        self._coasting = not self._brake
+        self._space_step = space.step
+        self._apply = self.body.apply_force_at_local_point
+        self._unit_forces = tuple(zip(self._fx, self._fy))
+        self._points = tuple(zip(self._px, self._py))
+        self._read()
 
     @property
     def traction_cap(self) -> float:
@@ -157,67 +165,96 @@ class Drivetrain:
     def set_powers(self, powers) -> None:
         """Commanded power per wheel (lf, lb, rb, rf), clipped to [-1, 1]."""
         self.powers = [min(1.0, max(-1.0, float(p))) for p in powers]
+        self._coasting = not self._brake and 0.0 in self.powers
 
-    def apply_forces(self) -> None:
-        """Advance the encoders over the coming step, solve the wheels, push the chassis."""
+    def step(self) -> bool:
+        """One physics step: encoders, motors, wheel solve, forces, ``space.step``, read back.
+
+        Returns True if the traction cap bound on any wheel. Unrolled over the four wheels
+        on plain floats: this is the hot loop (see `sandbox.bench`).
+        """
         dt = self.dt
-        w = self.wheel_speeds
+        w0, w1, w2, w3 = self.wheel_speeds
+        # pymunk moves the body with its current velocity before applying forces, so the
+        # wheels turn at w over this step and the encoders see exactly that.
         angles = self.wheel_angles
-        # pymunk moves the body with its current velocity first, so the wheels turn at w
-        # over this step and the encoders see exactly that.
-        for i in range(4):
-            angles[i] += w[i] * dt
+        angles[0] += w0 * dt
+        angles[1] += w1 * dt
+        angles[2] += w2 * dt
+        angles[3] += w3 * dt
 
-        tau_stall, inv_free, inv_j = self._tau_stall, self._inv_free, self._inv_j
-        tau_m = self.motor_torques
-        powers = self.powers
-        for i in range(4):
-            p = powers[i]
-            if p == 0.0 and not self._brake:
-                ramp = w[i] / FLOAT_FRICTION_SMOOTHING
-                tau_m[i] = -self._friction * (1.0 if ramp > 1.0 else -1.0 if ramp < -1.0 else ramp)
-            else:
-                tau_m[i] = tau_stall * (p - w[i] * inv_free)
+        if self._coasting:
+            m0, m1, m2, m3 = self._coast_torques()
+        else:
+            ts, kf = self._tau_stall, self._inv_free
+            p0, p1, p2, p3 = self.powers
+            m0 = ts * (p0 - w0 * kf)
+            m1 = ts * (p1 - w1 * kf)
+            m2 = ts * (p2 - w2 * kf)
+            m3 = ts * (p3 - w3 * kf)
 
-        # The body frame at the end of the step is turned by omega*dt from now.
-        turn = self.omega * dt
+        # The twist as the body frame at the end of the step will see it (turned by omega dt).
+        om = self.omega
+        turn = om * dt
         c, s = math.cos(turn), math.sin(turn)
         vx = c * self.vx + s * self.vy
         vy = c * self.vy - s * self.vx
-        om = self.omega
-        h = self._h
-        rhs = [0.0, 0.0, 0.0, 0.0]
-        for i in range(4):
-            hi = h[i]
-            rhs[i] = (w[i] - (hi[0] * vx + hi[1] * vy + hi[2] * om)) / dt + tau_m[i] * inv_j
-        tau = self.ground_torques
-        slip = self.slip
+        (h00, h01, h02), (h10, h11, h12), (h20, h21, h22), (h30, h31, h32) = self._h
+        inv_dt, inv_j = 1.0 / dt, self._inv_j
+        r0 = (w0 - (h00 * vx + h01 * vy + h02 * om)) * inv_dt + m0 * inv_j
+        r1 = (w1 - (h10 * vx + h11 * vy + h12 * om)) * inv_dt + m1 * inv_j
+        r2 = (w2 - (h20 * vx + h21 * vy + h22 * om)) * inv_dt + m2 * inv_j
+        r3 = (w3 - (h30 * vx + h31 * vy + h32 * om)) * inv_dt + m3 * inv_j
+        (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23), (a30, a31, a32, a33) = self._ainv
+        t0 = a00 * r0 + a01 * r1 + a02 * r2 + a03 * r3
+        t1 = a10 * r0 + a11 * r1 + a12 * r2 + a13 * r3
+        t2 = a20 * r0 + a21 * r1 + a22 * r2 + a23 * r3
+        t3 = a30 * r0 + a31 * r1 + a32 * r2 + a33 * r3
         cap = self._cap
-        needs_cap = False
-        for i in range(4):
-            ai = self._ainv[i]
-            t = ai[0] * rhs[0] + ai[1] * rhs[1] + ai[2] * rhs[2] + ai[3] * rhs[3]
-            if t > cap or t < -cap:
-                needs_cap = True
-            tau[i] = t
-            slip[i] = False
-        if needs_cap:
-            self._clamp(rhs)
+        slipped = not (-cap <= t0 <= cap and -cap <= t1 <= cap and -cap <= t2 <= cap and -cap <= t3 <= cap)
+        if slipped:
+            t0, t1, t2, t3 = self._clamp((t0, t1, t2, t3), (r0, r1, r2, r3))
+        elif self._slipped:
+            self.slip = [False, False, False, False]
+        self._slipped = slipped
+
+        apply = self._apply
+        (f0x, f0y), (f1x, f1y), (f2x, f2y), (f3x, f3y) = self._unit_forces
+        p0, p1, p2, p3 = self._points
+        apply((t0 * f0x, t0 * f0y), p0)
+        apply((t1 * f1x, t1 * f1y), p1)
+        apply((t2 * f2x, t2 * f2y), p2)
+        apply((t3 * f3x, t3 * f3y), p3)
+        self._space_step(dt)
 
         body = self.body
-        fx, fy, px, py = self._fx, self._fy, self._px, self._py
-        for i in range(4):
-            t = tau[i]
-            f_x = t * fx[i]
-            f_y = t * fy[i]
-            x, y = px[i], py[i]
-            body.apply_force_at_local_point((c * f_x - s * f_y, s * f_x + c * f_y), (c * x - s * y, s * x + c * y))
+        vx, vy = body.velocity
+        heading = body.angle
+        c, s = math.cos(heading), math.sin(heading)
+        self.vx = c * vx + s * vy
+        self.vy = c * vy - s * vx
+        self.omega = body.angular_velocity
+        k = dt * inv_j
+        self.wheel_speeds = [w0 + k * (m0 - t0), w1 + k * (m1 - t1), w2 + k * (m2 - t2), w3 + k * (m3 - t3)]
+        self.motor_torques = [m0, m1, m2, m3]
+        self.ground_torques = [t0, t1, t2, t3]
+        return slipped
 
-    def _clamp(self, rhs: list[float]) -> None:
+    def _coast_torques(self) -> list[float]:
+        """Motor torques when some wheel is at zero power in float mode (friction only there)."""
+        out = []
+        for p, w in zip(self.powers, self.wheel_speeds):
+            if p == 0.0:
+                ramp = w / FLOAT_FRICTION_SMOOTHING
+                out.append(-self._friction * (1.0 if ramp > 1.0 else -1.0 if ramp < -1.0 else ramp))
+            else:
+                out.append(self._tau_stall * (p - w * self._inv_free))
+        return out
+
+    def _clamp(self, tau_free: tuple[float, ...], rhs: tuple[float, ...]) -> list[float]:
         """Projected Gauss-Seidel on A tau = rhs with |tau_i| <= cap; sets the slip flags."""
-        a, cap, tau, slip = self._a, self._cap, self.ground_torques, self.slip
-        for i in range(4):
-            tau[i] = cap if tau[i] > cap else -cap if tau[i] < -cap else tau[i]
+        a, cap = self._a, self._cap
+        tau = [cap if t > cap else -cap if t < -cap else t for t in tau_free]
         tol = 1e-12 * cap
         for _ in range(_PGS_ITERATIONS):
             change = 0.0
@@ -230,11 +267,10 @@ class Drivetrain:
                 tau[i] = new
             if change <= tol:
                 break
-        for i in range(4):
-            slip[i] = tau[i] == cap or tau[i] == -cap
+        self.slip = [t == cap or t == -cap for t in tau]
+        return tau
 
-    def sense(self) -> None:
-        """After ``space.step``: read the body twist and advance each wheel's own speed."""
+    def _read(self) -> None:
         body = self.body
         v = body.velocity
         rot = body.rotation_vector
@@ -242,7 +278,3 @@ class Drivetrain:
         self.vx = c * v.x + s * v.y
         self.vy = c * v.y - s * v.x
         self.omega = body.angular_velocity
-        dt_inv_j = self.dt * self._inv_j
-        w, tau_m, tau = self.wheel_speeds, self.motor_torques, self.ground_torques
-        for i in range(4):
-            w[i] += dt_inv_j * (tau_m[i] - tau[i])

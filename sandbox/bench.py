@@ -1,0 +1,150 @@
+"""Benchmarks that print figures: ``python -m sandbox.bench``.
+
+Physics: a 60 s scenario at 240 Hz physics / 50 Hz control (a robot touring gotos on the
+standard field, no rendering), timed against a bare pymunk loop over the same bodies
+(walls and the chassis box) that makes the same four `apply_force_at_local_point` calls
+per step and nothing else. Both run in the same process, interleaved, several times; the
+best of each is reported, which is the figure least disturbed by other work on the
+machine. The ratio says what the wheel model, the controller and the recording cost on
+top of pymunk itself; the goal is at most 4.
+
+Timings are printed, never asserted: tests do not time things.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import pymunk
+
+from sandbox.config import INCH, GotoCommand, RobotConfig, ScenarioConfig, SimConfig
+from sandbox.physics.robot import CHASSIS_FRICTION
+from sandbox.physics.world import build_world
+from sandbox.simulation import Simulation
+
+BENCH_SECONDS = 60.0
+PHYSICS_HZ = 240.0
+CONTROL_HZ = 50.0
+RATIO_GOAL = 4.0
+
+
+def bench_scenario(seconds: float = BENCH_SECONDS) -> ScenarioConfig:
+    """A robot driving a loop of gotos around the field centre for `seconds`."""
+    corners = ((36, 36, 0), (-36, 36, 90), (-36, -36, 180), (36, -36, 270))
+    laps = int(math.ceil(seconds / 2.0)) + 1
+    commands = tuple(
+        GotoCommand(x=x * INCH, y=y * INCH, heading=math.radians(h), timeout=3.0)
+        for _ in range(laps)
+        for x, y, h in corners
+    )
+    return ScenarioConfig(
+        name="bench-physics",
+        duration=seconds,
+        sim=SimConfig(physics_hz=PHYSICS_HZ, control_hz=CONTROL_HZ),
+        robot=RobotConfig(),
+        commands=commands,
+    )
+
+
+def _bare_loop(config: ScenarioConfig) -> float:
+    """Seconds for pymunk alone: same bodies, four forces per step, same number of steps."""
+    world = build_world(config.field, config.source)
+    robot = config.robot
+    body = pymunk.Body(robot.mass, pymunk.moment_for_box(robot.mass, (robot.length, robot.width)))
+    shape = pymunk.Poly.create_box(body, (robot.length, robot.width))
+    shape.friction = CHASSIS_FRICTION
+    world.space.add(body, shape)
+    b, l = robot.half_wheelbase, robot.half_track
+    # Forces along each wheel's traction direction in the (1, -1, -1, 1) pattern: they
+    # cancel, so the body stays where it is, as a fair stand-in for a pymunk user's loop.
+    wheels = (((10.0, -10.0), (b, l)), ((-10.0, -10.0), (-b, l)), ((-10.0, 10.0), (-b, -l)), ((10.0, 10.0), (b, -l)))
+    (f0, p0), (f1, p1), (f2, p2), (f3, p3) = wheels
+    steps = int(round(config.duration * config.sim.physics_hz))
+    dt = 1.0 / config.sim.physics_hz
+    space_step = world.space.step
+    apply = body.apply_force_at_local_point
+    start = time.perf_counter()
+    for _ in range(steps):
+        apply(f0, p0)
+        apply(f1, p1)
+        apply(f2, p2)
+        apply(f3, p3)
+        space_step(dt)
+    return time.perf_counter() - start
+
+
+def _simulation(config: ScenarioConfig) -> float:
+    start = time.perf_counter()
+    Simulation(config).run()
+    return time.perf_counter() - start
+
+
+@dataclass(frozen=True, slots=True)
+class PhysicsFigures:
+    steps: int
+    sim_seconds: float
+    bare_seconds: float
+
+    @property
+    def steps_per_second(self) -> float:
+        return self.steps / self.sim_seconds
+
+    @property
+    def bare_steps_per_second(self) -> float:
+        return self.steps / self.bare_seconds
+
+    @property
+    def ratio(self) -> float:
+        return self.sim_seconds / self.bare_seconds
+
+
+def physics_figures(repeats: int = 3, seconds: float = BENCH_SECONDS) -> PhysicsFigures:
+    """Best-of-`repeats` timings of the simulation and the bare loop, interleaved."""
+    config = bench_scenario(seconds)
+    sim_best = bare_best = math.inf
+    for _ in range(repeats):
+        bare_best = min(bare_best, _bare_loop(config))
+        sim_best = min(sim_best, _simulation(config))
+    return PhysicsFigures(int(round(seconds * PHYSICS_HZ)), sim_best, bare_best)
+
+
+def _physics_section(args: argparse.Namespace) -> list[str]:
+    figures = physics_figures(args.repeats, args.seconds)
+    verdict = "within" if figures.ratio <= RATIO_GOAL else "OVER"
+    return [
+        f"physics: {args.seconds:g} s scenario, {PHYSICS_HZ:g} Hz physics / {CONTROL_HZ:g} Hz control, "
+        f"{figures.steps} steps, best of {args.repeats}",
+        f"  simulation  {figures.sim_seconds:8.3f} s  {figures.steps_per_second:10.0f} steps/s  "
+        f"({args.seconds / figures.sim_seconds:.0f}x real time)",
+        f"  bare pymunk {figures.bare_seconds:8.3f} s  {figures.bare_steps_per_second:10.0f} steps/s",
+        f"  ratio       {figures.ratio:8.2f}  (goal <= {RATIO_GOAL:g}: {verdict})",
+    ]
+
+
+Section = Callable[[argparse.Namespace], list[str]]
+
+SECTIONS: dict[str, Section] = {"physics": _physics_section}
+"""Benchmark sections in the order they run. Another benchmark (the export one) adds its
+entry here: a function taking the parsed arguments and returning the lines to print."""
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m sandbox.bench", description="Print speed figures.")
+    parser.add_argument("--only", choices=sorted(SECTIONS), action="append", help="run only this section (repeatable)")
+    parser.add_argument("--repeats", type=int, default=3, help="timed repeats per measurement; best is reported")
+    parser.add_argument("--seconds", type=float, default=BENCH_SECONDS, help="simulated seconds for the physics run")
+    args = parser.parse_args(argv)
+    if args.repeats < 1 or not args.seconds > 0:
+        parser.error(f"--repeats must be >= 1 and --seconds > 0, got {args.repeats} and {args.seconds}")
+    for name in args.only or list(SECTIONS):
+        for line in SECTIONS[name](args):
+            print(line, flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
