@@ -7,6 +7,7 @@ writes only the numbers and the bars.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import cv2
@@ -29,7 +30,8 @@ def number(value: float, digits: int = 1) -> str:
 def fixed(value: float, digits: int, width: int) -> str:
     """Right-aligned fixed-point text, steady in width so numbers don't jitter frame to frame."""
     s = f"{value:{width}.{digits}f}"
-    return s.replace("-0.00", " 0.00") if s.strip() in ("-0.00", "-0.0", "-0") else s
+    # A value that rounds to zero reads as 0, not -0.
+    return s.replace("-", " ") if s.lstrip().startswith("-") and float(s) == 0.0 else s
 
 
 @dataclass(frozen=True, slots=True)
@@ -136,7 +138,8 @@ class Hud:
         x, y, theta = state.pose
         draw.text(img, f"t = {state.t:6.2f} s", (rows.x, rows.time_y), hs * 1.1, style.TEXT, th)
         lx, ly = units.length_from_si(x), units.length_from_si(y)
-        heading = units.angle_from_si(theta)
+        # The trajectory keeps the heading unwrapped; a person reads it in (-180, 180].
+        heading = units.angle_from_si(math.remainder(theta, 2.0 * math.pi))
         draw.text(img, f"x {fixed(lx, 1, 7)}   y {fixed(ly, 1, 7)}   theta {fixed(heading, 1, 7)}",
                   (rows.x, rows.pose_y), hs, style.TEXT, th)
         vx, vy, omega = state.twist
@@ -150,7 +153,7 @@ class Hud:
             frac = float(np.clip(speed / self._full_speed, -1.0, 1.0))
             end = int(round(mid + frac * half))
             colour = style.BAR if frac >= 0 else style.BAR_NEGATIVE
-            if end != int(round(mid)):
+            if abs(frac * half) >= 1.0:
                 cv2.rectangle(img, (min(int(round(mid)), end), top + 1), (max(int(round(mid)), end), top +
                               rows.bar_height - 1), colour, -1)
             draw.text(img, fixed(units.angle_from_si(speed), 1, 7), (self._value_x, top + rows.bar_height), hs,

@@ -147,7 +147,7 @@ class Renderer:
         if "vectors" in layers and len(self._points_field):
             self._draw_vectors(canvas, centre_px)
         if "points" in layers and len(self._points_field):
-            self._draw_points(canvas, state, points_robot)
+            self._draw_points(canvas, state, points_robot, centre_px)
         if "axes" in layers:
             self._draw_axes(canvas, robot_px)
         if "hud" in layers:
@@ -317,11 +317,29 @@ class Renderer:
             draw.arrow(img, origin, p, style.FIELD_POINT_VECTOR, sizes.line, head)
             draw.arrow(img, centre_px, p, style.ROBOT_VECTOR, sizes.line, head)
 
-    def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray) -> None:
+    def _label_corner(self, anchor: np.ndarray, size: tuple[int, int], avoid: np.ndarray) -> tuple[int, int]:
+        """Top-left corner for a label beside `anchor` (pixels): of the four diagonal spots,
+        the one inside the field square farthest from `avoid` (the robot)."""
+        width, height = size
+        gap = 10.0 * self.sizes.k
+        square = self.layout.height
+        best, best_score = None, -np.inf
+        for dx in (gap, -gap - width):
+            for dy in (-gap - height, gap):
+                x, y = anchor[0] + dx, anchor[1] + dy
+                inside = 0 <= x and x + width <= square and 0 <= y and y + height <= square
+                centre = np.array([x + width / 2.0, y + height / 2.0])
+                score = float(np.hypot(*(centre - avoid))) + (0.0 if inside else -1e6)
+                if score > best_score:
+                    best, best_score = (x, y), score
+        x, y = best
+        return int(min(max(x, 0), square - width)), int(min(max(y, 0), square - height))
+
+    def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray,
+                     robot_px: np.ndarray) -> None:
         sizes = self.sizes
         units = self.trajectory.config.units
         scale, th = sizes.label_scale, sizes.text_thickness
-        square = self.layout.height
         for k, (point, p_px) in enumerate(zip(self.trajectory.config.points, self._points_px)):
             seen = state.points_in_view is not None and bool(state.points_in_view[k])
             draw.circle(img, p_px, 5.0 * sizes.k, style.POINT, -1)
@@ -332,12 +350,7 @@ class Renderer:
             lines = [(point.name, style.TEXT), (f"f_p = ({number(fx)}, {number(fy)})", style.FIELD_POINT_TEXT),
                      (f"r_p = ({number(rx)}, {number(ry)})", style.ROBOT_VECTOR_TEXT)]
             width, height = draw.label_size([s for s, _ in lines], scale, th)
-            x = int(p_px[0] / ONE + 10 * sizes.k)
-            y = int(p_px[1] / ONE - height / 2)
-            # Keep the label inside the field square: flip it to the point's left near the edge.
-            if x + width > square - 2:
-                x = int(p_px[0] / ONE - 10 * sizes.k) - width
-            y = min(max(y, 2), square - height - 2)
+            x, y = self._label_corner(p_px / ONE, (width, height), robot_px / ONE)
             draw.label(img, lines, (x, y), scale, th)
 
     def _draw_axes(self, img: np.ndarray, px: np.ndarray) -> None:

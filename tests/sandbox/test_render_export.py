@@ -177,3 +177,15 @@ def test_progress_bar_off_the_terminal_is_silent(tmp_path, capsys):
     export_video(make_trajectory(duration=0.3), tmp_path / "run.mp4", progress=True)
     captured = capsys.readouterr()
     assert captured.err == "" and captured.out == ""
+
+
+def test_still_is_the_final_frame_scaled_down(tmp_path):
+    from sandbox.render.still import write_still
+
+    traj = make_trajectory(duration=1.0)
+    out = write_still(traj, tmp_path / "still.png", width=320, supersample=2)
+    still = cv2.imread(str(out))
+    assert still.shape == (180, 320, 3)
+    big = Renderer(traj, width=640).frame_at(1.0)
+    expected = cv2.resize(big, (320, 180), interpolation=cv2.INTER_AREA)
+    np.testing.assert_array_equal(still, expected)

@@ -1,0 +1,59 @@
+"""A single small, crisp still: drawn large, then scaled down (area averaging).
+
+`python -m sandbox.render.still` regenerates the README picture,
+``assets/readme_still.png``: the default scenario's final frame, 720 px wide.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+import cv2
+
+from sandbox.render.export import write_png
+from sandbox.render.renderer import Renderer
+from sandbox.trajectory import Trajectory
+
+
+def write_still(
+    trajectory: Trajectory,
+    path: str | os.PathLike[str],
+    *,
+    t: float | None = None,
+    width: int = 720,
+    supersample: int = 2,
+    layers: Iterable[str] | None = None,
+) -> Path:
+    """Write the frame at `t` seconds (default: the end) as a PNG `width` px wide.
+
+    The frame is drawn `supersample` times larger and averaged down, which keeps thin
+    lines and small text smoother than drawing at the small size directly.
+    """
+    if supersample < 1:
+        raise ValueError(f"supersample must be at least 1, got {supersample}")
+    renderer = Renderer(trajectory, layers=layers, width=int(width) * int(supersample))
+    frame = renderer.frame_at(renderer.end_time if t is None else float(t))
+    height = int(round(frame.shape[0] / supersample))
+    small = cv2.resize(frame, (int(width), height), interpolation=cv2.INTER_AREA)
+    return write_png(path, small)
+
+
+def main(argv: list[str] | None = None) -> int:
+    from sandbox.assets import assets_dir
+    from sandbox.render.bench import DEFAULT_SCENARIO, default_trajectory
+
+    parser = argparse.ArgumentParser(prog="python -m sandbox.render.still",
+                                     description=f"Write the {DEFAULT_SCENARIO} scenario's final frame as a PNG.")
+    parser.add_argument("output", nargs="?", default=str(assets_dir() / "readme_still.png"))
+    parser.add_argument("--width", type=int, default=720)
+    args = parser.parse_args(argv)
+    out = write_still(default_trajectory(), args.output, width=args.width)
+    print(f"wrote {out} ({out.stat().st_size // 1024} KB)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
