@@ -125,8 +125,13 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["bench"]:
+        # Everything after `bench` (its --help too) belongs to sandbox.bench's own parser;
+        # argparse's REMAINDER would not pass on a leading --option.
+        argv = ["bench", "--", *argv[1:]]
     try:
-        args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+        args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, usage errors
         return exc.code if isinstance(exc.code, int) else EXIT_USAGE
     if args.command is None:
@@ -343,8 +348,8 @@ def _cmd_check(args: argparse.Namespace) -> int:
     n_fail = sum(not r.passed for _, r in rows)
     n_err = sum(c.error is not None for c in checked)
     print(
-        f"{len(checked)} scenarios, {len(rows)} expectations: {len(rows) - n_fail} passed, {n_fail} failed"
-        + (f", {n_err} scenarios crashed" if n_err else "")
+        f"{_count(len(checked), 'scenario')}, {_count(len(rows), 'expectation')}: {len(rows) - n_fail} passed, "
+        f"{n_fail} failed" + (f", {_count(n_err, 'scenario')} crashed" if n_err else "")
     )
     if args.update:
         for c in checked:
@@ -439,8 +444,11 @@ def _cmd_list(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from sandbox import bench
 
+    rest = list(args.rest)
+    if rest[:1] == ["--"]:
+        rest = rest[1:]
     try:
-        return int(bench.main(list(args.rest)) or 0)
+        return int(bench.main(rest) or 0)
     except SystemExit as exc:
         return exc.code if isinstance(exc.code, int) else EXIT_USAGE
 

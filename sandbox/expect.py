@@ -124,6 +124,11 @@ def values_at(trajectory: Trajectory, time: float) -> dict[str, float]:
     return out
 
 
+def _clean(value: float) -> float:
+    """A number the file gave, back from SI: -23.999999999999996 in reads as -24 again."""
+    return float(f"{value:.12g}")
+
+
 def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -152,10 +157,10 @@ def evaluate_expectations(trajectory: Trajectory) -> list[ExpectationResult]:
                     at=ex.at,
                     time=min(time, end),
                     key=key,
-                    expected=to_file_units(key, expected_si, units),
+                    expected=_clean(to_file_units(key, expected_si, units)),
                     measured=to_file_units(key, measured_si, units),
                     error=to_file_units(key, error_si, units),
-                    tolerance=to_file_units(key, tol_si, units),
+                    tolerance=_clean(to_file_units(key, tol_si, units)),
                     unit=quantity_unit(key, units),
                     passed=bool(abs(error_si) <= tol_si * (1 + 1e-12)),
                 )

@@ -1,0 +1,113 @@
+"""`sandbox check`: the bundled set passes, failures exit 1, bad files exit 2, --jobs, --update."""
+
+from __future__ import annotations
+
+import shutil
+import tomllib
+
+from sandbox.assets import scenarios_dir
+from sandbox.cli import main
+from sandbox.scenario import bundled_scenarios
+
+LECTURE = bundled_scenarios()["lecture-translation"]
+
+
+def test_bundled_scenarios_pass_check_in_parallel(capsys):
+    # The CI run of every bundled scenario and its expectations, two processes.
+    code = main(["check", str(scenarios_dir()), "--jobs", "2"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "FAIL" not in out
+    last = out.strip().splitlines()[-1]
+    n = len(bundled_scenarios())
+    assert last.startswith(f"{n} scenarios, ") and last.endswith(", 0 failed")
+
+
+def _copy(tmp_path, name="s.toml", replace=None):
+    text = LECTURE.read_text()
+    for old, new in (replace or {}).items():
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_failing_expectation_exits_1_with_the_table(tmp_path, capsys):
+    path = _copy(tmp_path, replace={"at = \"end\"\nx = 24\n": "at = \"end\"\nx = 25\n"})
+    assert main(["check", str(path)]) == 1
+    out = capsys.readouterr().out
+    row = next(line for line in out.splitlines() if "expect[1] x @ end" in line)
+    assert row.split() == ["lecture-translation", "expect[1]", "x", "@", "end", "25", "in", "24", "in", "-1", "(tol",
+                           "0.01)", "in", "FAIL"]  # fmt: skip
+    assert out.splitlines()[0].split() == ["scenario", "expectation", "expected", "measured", "error", "verdict"]
+
+
+def test_invalid_file_exits_2_and_nothing_runs(tmp_path, capsys):
+    good = _copy(tmp_path, "good.toml")
+    bad = _copy(tmp_path, "bad.toml", replace={"wait = 1.0": "wait = -1"})
+    assert main(["check", str(good), str(bad)]) == 2
+    captured = capsys.readouterr()
+    assert captured.err.strip() == f"{bad}: commands[0].wait: must be > 0 (got -1)"
+    assert captured.out == ""
+
+
+def test_missing_paths_exit_2(tmp_path, capsys):
+    assert main(["check", str(tmp_path / "nope")]) == 2
+    assert capsys.readouterr().err.strip() == f"{tmp_path / 'nope'}: no such file or folder"
+    assert main(["check", str(tmp_path)]) == 2
+    assert "folder holds no .toml scenario files" in capsys.readouterr().err
+    assert main(["check", str(tmp_path), "--jobs", "0"]) == 2
+
+
+def test_update_writes_measured_values_and_keeps_comments(tmp_path, capsys):
+    path = _copy(
+        tmp_path,
+        replace={
+            'at = "end"\nx = 24\ny = 36\n': 'at = "end"\nx = 30   # was recorded on an old build\n# keep me\ny = 36\n',
+            "tolerance = { position = 0.01, heading = 0.01 }": "tolerance = { position = 0.01, heading = 0.01 }  # tight",
+        },
+    )
+    before = path.read_text()
+    assert main(["check", str(path)]) == 1
+    assert main(["check", str(path), "--update"]) == 0
+    out = capsys.readouterr().out
+    assert f"updated {path}" in out
+    after = path.read_text()
+    assert "x = 24   # was recorded on an old build\n# keep me\n" in after
+    assert "tolerance = { position = 0.01, heading = 0.01 }  # tight" in after
+    # Everything but the changed value is as written, comments and layout included.
+    assert after == before.replace("x = 30   #", "x = 24   #")
+    assert tomllib.loads(after)["expect"][1]["x"] == 24
+    assert main(["check", str(path)]) == 0
+
+
+def test_update_rewrites_only_measured_values_and_heading_stays_near_the_file(tmp_path, capsys):
+    src = bundled_scenarios()["lecture-rotation"]
+    path = tmp_path / "rot.toml"
+    # 420 deg is 60 deg plus a turn: it passes, and --update keeps the file's turn count.
+    path.write_text(src.read_text().replace("heading = 60\np_robot_x", "heading = 420\np_robot_x"))
+    assert main(["check", str(path), "--update"]) == 0
+    doc = tomllib.loads(path.read_text())
+    assert doc["expect"][0]["heading"] == 420
+    assert doc["expect"][0]["p_robot_x"] == -3.2154
+    assert doc["robot"]["start"]["heading"] == 60
+
+
+def test_jobs_gives_the_same_table_as_one_process(tmp_path, capsys):
+    shutil.copy(LECTURE, tmp_path / "a.toml")
+    shutil.copy(bundled_scenarios()["lecture-combined"], tmp_path / "b.toml")
+    shutil.copy(bundled_scenarios()["full-power-spin"], tmp_path / "c.toml")
+    assert main(["check", str(tmp_path)]) == 0
+    serial = capsys.readouterr().out
+    assert main(["check", str(tmp_path), "--jobs", "2"]) == 0
+    assert capsys.readouterr().out == serial
+
+
+def test_scenario_without_expectations_is_run_and_reported(tmp_path, capsys):
+    path = tmp_path / "plain.toml"
+    path.write_text("[[commands]]\nwait = 0.2\n")
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert ["plain", "ran;", "no", "[[expect]]", "blocks"] in [line.split() for line in out.splitlines()]
+    assert out.strip().endswith("1 scenario, 0 expectations: 0 passed, 0 failed")

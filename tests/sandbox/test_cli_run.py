@@ -1,0 +1,172 @@
+"""`sandbox run`, `validate`, `list`, `bench`, `--help`, `--version`: exit codes and outputs."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import sandbox
+from sandbox.cli import main
+from sandbox.scenario import bundled_scenarios
+
+LECTURE = str(bundled_scenarios()["lecture-combined"])
+
+
+def test_run_writes_csv_and_summary_and_prints_the_final_pose(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", LECTURE, "--out", str(out), "--no-video"]) == 0
+    printed = capsys.readouterr().out
+    assert "final pose at t = 1 s: x = 24 in, y = 36 in, heading = 90 deg" in printed
+    assert "5 of 5 expectations passed" in printed
+    assert sorted(p.name for p in out.iterdir()) == ["summary.json", "trajectory.csv"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["scenario"] == "lecture-combined"
+    assert summary["units"]["length"] == "in" and summary["units"]["angle"] == "deg"
+    assert summary["final"]["x"] == pytest.approx(24.0, abs=1e-9)
+    assert summary["final"]["heading"] == pytest.approx(90.0, abs=1e-9)
+    assert set(summary["final"]) == {"t", "x", "y", "heading", "vx", "vy", "omega"}
+    by_key = {e["quantity"]: e for e in summary["expectations"]}
+    assert by_key["p_robot_x"]["expected"] == -12.0
+    assert by_key["p_robot_x"]["measured"] == pytest.approx(-12.0, abs=1e-9)
+    assert by_key["p_robot_y"]["tolerance"] == 0.01
+    assert summary["passed"] is True
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert header[:7] == ["t", "x", "y", "heading", "vx", "vy", "omega"]
+    assert "p_robot_x" in header
+
+
+def test_run_with_video_writes_mp4_and_snapshots(tmp_path, capsys):
+    out = tmp_path / "v"
+    assert main(["run", "lecture-translation", "--out", str(out), "--quiet", "--layers", "field,robot,points"]) == 0
+    assert (out / "video.mp4").stat().st_size > 0
+    assert (out / "snapshots" / "final.png").is_file()
+    assert "wrote" not in capsys.readouterr().out  # --quiet
+
+
+def test_failed_expectation_exits_1_and_shows_the_table(tmp_path, capsys):
+    code = main(["run", LECTURE, "--out", str(tmp_path), "--no-video", "--set", "expect[0].p_robot_x=-11"])
+    assert code == 1
+    printed = capsys.readouterr().out
+    assert "expect[0] p_robot_x @ end  -11 in" in printed and "FAIL" in printed
+    assert json.loads((tmp_path / "summary.json").read_text())["passed"] is False
+
+
+def test_set_overrides_are_applied(tmp_path, capsys):
+    code = main(
+        ["run", LECTURE, "--out", str(tmp_path), "--no-video", "--set", "robot.start.x=0", "--set", "robot.start.y=0",
+         "--set", "expect[0].x=0", "--set", "expect[0].y=0", "--set", "expect[0].p_robot_x=24", "--set", "expect[0].p_robot_y=48",
+         "--set", "name=moved"]
+    )  # fmt: skip
+    assert code == 0, capsys.readouterr()
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["scenario"] == "moved"
+    # heading 90 at the origin: p_robot = R(90)^T (-48, 24) = (24, 48)
+    assert {e["quantity"]: e["measured"] for e in summary["expectations"]}["p_robot_y"] == pytest.approx(48.0)
+
+
+def test_bad_input_exits_2_with_one_line_per_error_and_writes_nothing(tmp_path, capsys):
+    bad = tmp_path / "demo.toml"
+    bad.write_text("[robot]\nmass = -1\n[[commands]]\npower = [0, 1.5, 0, 0]\nduration = 1\n")
+    out = tmp_path / "out"
+    assert main(["run", str(bad), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.splitlines() == [
+        f"{bad}: robot.mass: must be > 0 (got -1)",
+        f"{bad}: commands[0].power[1]: must be within [-1, 1] (got 1.5)",
+    ]
+    assert "Traceback" not in err
+    assert not out.exists()
+
+
+def test_bad_set_and_layers_name_the_option(tmp_path, capsys):
+    code = main(["run", LECTURE, "--out", str(tmp_path / "o"), "--set", "robot.mass=-3", "--set", "oops", "--layers", "feild"])
+    assert code == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "--set robot.mass: must be > 0 (got -3)",
+        "--set oops: must look like key.path=value",
+        '--layers: unknown layer; did you mean "field"? known: field, robot, axes, camera, points, vectors, forces, '
+        'trail, odometry, hud (got "feild")',
+    ]
+    assert not (tmp_path / "o").exists()
+
+
+def test_unknown_scenario_name_exits_2(capsys):
+    assert main(["run", "lecture-combind", "--no-video"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        'lecture-combind: no such file or bundled scenario; did you mean the bundled "lecture-combined"? (see `sandbox list`)'
+    )
+
+
+def test_run_without_a_scenario_runs_the_default_demo(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "--no-video", "--quiet"]) == 0
+    assert (tmp_path / "out" / "default" / "summary.json").is_file()
+    assert capsys.readouterr().out.startswith("default: final pose")
+
+
+def test_ctrl_c_exits_130_with_one_line_and_no_output(tmp_path, monkeypatch, capsys):
+    import sandbox.testing
+
+    def interrupted(config):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sandbox.testing, "simulate", interrupted)
+    out = tmp_path / "o"
+    assert main(["run", LECTURE, "--out", str(out)]) == 130
+    err = capsys.readouterr().err
+    assert err.strip() == "sandbox: interrupted; no partial output was kept"
+    assert not out.exists()
+
+
+def test_validate(tmp_path, capsys):
+    assert main(["validate", LECTURE]) == 0
+    assert capsys.readouterr().out.startswith(f"ok  {LECTURE}: lecture-combined, 1 command, up to 1 s, 5 expectations")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[robot\n")
+    assert main(["validate", LECTURE, str(bad)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"{bad}: line 1, column 7: invalid TOML: Expected ']' at the end of a table declaration"
+    )
+
+
+def test_list_shows_scenarios_and_presets(capsys):
+    assert main(["list"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    kinds = {line.split()[0] for line in lines}
+    assert kinds == {"scenario", "robot", "motor"}
+    assert any(line.split()[:2] == ["scenario", "default"] for line in lines)
+    assert any(line.split()[:2] == ["robot", "strafer"] for line in lines)
+    assert any(line.split()[:2] == ["motor", "gobilda-5203-312"] for line in lines)
+
+
+def test_bench_passes_its_arguments_on(monkeypatch):
+    import sandbox.bench
+
+    seen = []
+    monkeypatch.setattr(sandbox.bench, "main", lambda argv: seen.append(argv) or 0)
+    assert main(["bench", "--repeats", "1"]) == 0
+    assert seen == [["--repeats", "1"]]
+
+
+@pytest.mark.parametrize("command", [[], ["run"], ["check"], ["validate"], ["list"]])
+def test_help_on_every_command(command, capsys):
+    assert main([*command, "--help"]) == 0
+    assert "usage: sandbox" in capsys.readouterr().out
+
+
+def test_version_and_usage_errors(capsys):
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"sandbox {sandbox.__version__}"
+    assert main(["run", "--no-such-flag"]) == 2
+    assert "unrecognized arguments: --no-such-flag" in capsys.readouterr().err
+    assert main(["frobnicate"]) == 2
+    assert main([]) == 2
+
+
+def test_python_dash_m_sandbox():
+    done = subprocess.run([sys.executable, "-m", "sandbox", "--version"], capture_output=True, text=True, check=False)
+    assert done.returncode == 0
+    assert done.stdout.strip() == f"sandbox {sandbox.__version__}"
