@@ -105,6 +105,38 @@ class Hud:
     def _units(self) -> tuple[str, str]:
         return self._config.units.length, self._config.units.angle
 
+    def legend(self, img: np.ndarray, layers: frozenset[str]) -> None:
+        """Colour key for the field drawing, bottom of the panel, for the layers shown."""
+        sizes, rows = self._sizes, self._rows
+        entries = []
+        if "vectors" in layers and self._config.points:
+            entries += [(style.FIELD_VECTOR, "field origin -> robot"), (style.FIELD_POINT_VECTOR, "field origin -> p"),
+                        (style.ROBOT_VECTOR, "robot -> p")]
+        if "forces" in layers:
+            entries += [(style.FORCE, "wheel force (traction dir.)"), (style.SLIP, "wheel slipping")]
+        if "trail" in layers:
+            entries.append((style.TRAIL, "path so far"))
+        if "odometry" in layers:
+            entries.append((style.ODOMETRY, "odometry estimate"))
+        if "camera" in layers and self._config.robot.camera is not None:
+            entries.append((style.CAMERA, "camera field of view"))
+        if not entries:
+            return
+        scale, th = sizes.small_scale, sizes.text_thickness
+        _, text_h = draw.text_size("Ag", scale, th)
+        step = int(round(text_h * 1.8))
+        columns = 2
+        per_column = -(-len(entries) // columns)
+        column_w = rows.width // columns
+        swatch = int(round(18 * sizes.k))
+        top = self._height - int(round(0.03 * self._height)) - per_column * step
+        for i, (colour, text) in enumerate(entries):
+            x = rows.x + (i // per_column) * column_w
+            y = top + (i % per_column) * step + text_h
+            mid = y - text_h // 2
+            cv2.line(img, (x, mid), (x + swatch, mid), colour, sizes.line, cv2.LINE_AA)
+            draw.text(img, text, (x + swatch + int(6 * sizes.k), y), scale, style.TEXT_DIM, th)
+
     def static(self, img: np.ndarray) -> None:
         sizes, rows = self._sizes, self._rows
         length, angle = self._units()

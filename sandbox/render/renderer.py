@@ -170,6 +170,7 @@ class Renderer:
             self._draw_field_axes(square)
         if "hud" in self.layers:
             self._hud.static(img)
+            self._hud.legend(img, self.layers)
         img[:, layout.panel_x - max(1, sizes.thin)] = style.PANEL_RULE
         return img
 

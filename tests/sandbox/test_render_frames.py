@@ -161,3 +161,10 @@ def test_bad_trajectory_shapes_are_named():
     broken = replace(traj, twist=traj.twist[:, :2])
     with pytest.raises(ValueError, match=r"trajectory.twist has shape \(51, 2\), expected \(51, 3\)"):
         Renderer(broken)
+
+
+def test_a_bare_scene_without_points_camera_or_obstacles_renders_every_layer():
+    config = replace(lecture_config(camera=False, obstacles=False), points=())
+    traj = make_trajectory(config, duration=0.5)
+    img = Renderer(traj, layers=LAYERS).frame_at(0.25)
+    assert img.shape == (360, 640, 3)
