@@ -217,6 +217,6 @@ class Hud:
             seen = ""
             if state.points_in_view is not None:
                 seen = "  in view" if state.points_in_view[k] else "  not in view"
-            draw.text(img, f"{point.name}: f_p = ({number(fx)}, {number(fy)})  r_p = ({number(rx)}, {number(ry)}){seen}",
-                      (rows.x, y_text), sizes.small_scale, style.TEXT, th)
+            line = f"{point.name}: f_p = ({number(fx)}, {number(fy)})  r_p = ({number(rx)}, {number(ry)}){seen}"
+            draw.text(img, line, (rows.x, y_text), sizes.small_scale, style.TEXT, th)
             y_text += rows.line_step

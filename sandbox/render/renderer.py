@@ -121,6 +121,8 @@ class Renderer:
 
     def draw_into(self, out: np.ndarray, t: float) -> np.ndarray:
         """Draw the frame for time `t` into `out` (H, W, 3) uint8, reusing its memory."""
+        if out.shape != self.shape or out.dtype != np.uint8:
+            raise ValueError(f"out must be a {self.shape} uint8 array, got {out.shape} {out.dtype}")
         state = self._sampler.at(t)
         layers = self.layers
         np.copyto(out, self._trail_base(state.row) if "trail" in layers else self._background)
@@ -337,7 +339,7 @@ class Renderer:
         return int(min(max(x, 0), square - width)), int(min(max(y, 0), square - height))
 
     def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray,
-                     robot_px: np.ndarray) -> None:
+                     robot_centre_px: np.ndarray) -> None:
         sizes = self.sizes
         units = self.trajectory.config.units
         scale, th = sizes.label_scale, sizes.text_thickness
@@ -351,7 +353,7 @@ class Renderer:
             lines = [(point.name, style.TEXT), (f"f_p = ({number(fx)}, {number(fy)})", style.FIELD_POINT_TEXT),
                      (f"r_p = ({number(rx)}, {number(ry)})", style.ROBOT_VECTOR_TEXT)]
             width, height = draw.label_size([s for s, _ in lines], scale, th)
-            x, y = self._label_corner(p_px / ONE, (width, height), robot_px / ONE)
+            x, y = self._label_corner(p_px / ONE, (width, height), robot_centre_px / ONE)
             draw.label(img, lines, (x, y), scale, th)
 
     def _draw_axes(self, img: np.ndarray, px: np.ndarray) -> None:
