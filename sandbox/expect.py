@@ -232,14 +232,15 @@ def format_table(rows: Iterable[tuple[str, ExpectationResult]], *, failures_only
     for scenario, r in rows:
         if failures_only and r.passed:
             continue
-        sign = "+" if r.error >= 0 else ""
+        error = _num(r.error)
+        error = error if error.startswith("-") else "+" + error
         lines.append(
             (
                 scenario,
                 r.label,
                 f"{_num(r.expected)} {r.unit}",
                 f"{_num(r.measured)} {r.unit}",
-                f"{sign}{_num(r.error)} (tol {_num(r.tolerance)}) {r.unit}",
+                f"{error} (tol {_num(r.tolerance)}) {r.unit}",
                 "pass" if r.passed else "FAIL",
             )
         )
