@@ -58,9 +58,11 @@ def test_hard_start_on_a_slippery_floor_spins_the_wheels():
     assert trajectory.slip[1:10].all()
     drive = MecanumKinematics(robot.wheel_radius, robot.half_track, robot.half_wheelbase)
     implied = trajectory.twist @ drive.inverse_matrix.T
-    slipping = trajectory.slip[:, 0]
     # A slipping wheel turns faster than the ground under it...
-    assert (trajectory.wheel_speeds[slipping, 0] > implied[slipping, 0] + 1.0).all()
+    assert (trajectory.wheel_speeds[1:10] > implied[1:10] + 1.0).all()
+    # ...until the ground catches up and it grips again.
+    assert not trajectory.slip[-1].any()
+    assert trajectory.wheel_speeds[-1] == pytest.approx(implied[-1], abs=1e-9)
     # ...so odometry overestimates the distance.
     assert trajectory.odometry[-1, 0] - trajectory.pose[-1, 0] > 0.01
 
