@@ -312,13 +312,21 @@ def _check_one(path: str) -> _Checked:
     return _Checked(path, config.name, results, None)
 
 
+def _worker_ignores_ctrl_c() -> None:
+    # Ctrl-C reaches the whole process group; only the parent should react (one message,
+    # exit 130), not every worker with a traceback of its own.
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _run_all(files: Sequence[Path], jobs: int) -> list[_Checked]:
     paths = [str(p) for p in files]
     if jobs <= 1 or len(paths) <= 1:
         return [_check_one(p) for p in paths]
     from concurrent.futures import ProcessPoolExecutor
 
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(paths)))
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(paths)), initializer=_worker_ignores_ctrl_c)
     try:
         out = list(pool.map(_check_one, paths))
     except BaseException:

@@ -19,10 +19,42 @@ them all, one per line, as ``FILE: key.path: what is wrong (got VALUE)``.
     ...
     sandbox.scenario.ScenarioError: demo.toml: commands[0].power[1]: must be within [-1, 1] (got 1.5)
 
-Commands: exactly one of ``power``, ``drive``, ``goto`` or ``wait`` per
-``[[commands]]`` entry. The modifiers ``frame`` (drive), ``timeout`` and ``tolerance``
-(goto) and ``duration`` (power, drive) may sit either beside the action on the command
-or inside the action's inline table -- not both.
+The schema (every length and angle in the file's `[units]`; defaults in brackets)::
+
+    name ["<file stem>"]  description [""]  duration [end of the timeline, s]  seed [0]
+    [units]   length = "in" | "ft" | "m" | "cm" | "mm" ["in"];  angle = "deg" | "rad" ["deg"]
+    [sim]     physics_hz [240]  control_hz [50]   (control_hz <= physics_hz)
+    [field]   size [144 in]  walls [true]
+    [[field.obstacles]]  shape = "box" | "circle" | "polygon" ["box"], x, y, heading [0],
+              width + height (box) | radius (circle) | points = [[x, y], ...] (polygon),
+              movable [false], mass [0.5 kg], friction [0.4, floor], name (for <name>_x keys)
+    [robot]   preset [none: the strafer's numbers], mass (kg), length, width, wheel_radius,
+              half_track, half_wheelbase, friction (mu), zero_power = "brake" | "float",
+              start = { x, y, heading } [origin]
+    [robot.motor]   preset, free_speed_rpm, stall_torque (N m at the wheel shaft),
+                    stall_current (A), free_current (A), voltage (V)
+    [robot.camera]  x, y, heading, fov [70 deg], range [144 in]
+    [[points]]      name, x, y
+    [[commands]]    exactly one of:
+        power = [lf, lb, rb, rf] in [-1, 1], duration
+        drive = { forward, strafe, turn } in [-1, 1], duration, frame = "robot" | "field"
+        goto = { x, y, heading }, timeout [5 s], tolerance = { position, heading } or a number
+               (the position tolerance) [0.5 in, 2 deg]
+        wait = SECONDS
+    [render]  width [1280 px]  fps [30]  layers [all]  snapshots [["end"]]  gif [false]
+    [[expect]]  at = "end" | SECONDS ["end"], any of x, y, heading, vx, vy, omega,
+                odo_x, odo_y, odo_heading, <point>_robot_x, <point>_robot_y,
+                <obstacle>_x, <obstacle>_y, <obstacle>_heading;
+                tolerance = { position [1 in], heading [2 deg] } or a number (position).
+                Speeds use the position tolerance per second, rates the heading one.
+
+The command modifiers ``frame`` (drive), ``timeout`` and ``tolerance`` (goto) and
+``duration`` (power, drive) may sit either beside the action on the command or inside
+the action's inline table -- not both.
+
+Checks beyond types and ranges: the robot's footprint, turned to its start heading,
+must lie inside the field and clear of every obstacle; obstacles must lie inside the
+field; goto targets too.
 """
 
 from __future__ import annotations
