@@ -23,8 +23,10 @@ from sandbox.render.export import FfmpegPipe, export_video, ffmpeg_exe, x264_arg
 from sandbox.render.renderer import Renderer
 from sandbox.trajectory import Trajectory
 
-PREMADE = 24
-"""Distinct pre-made frames cycled in the encoder-only run (memory stays small)."""
+PREMADE = 30
+"""Consecutive pre-made frames, played back and forth in the encoder-only run. Every step
+is then between neighbouring frames, as in the real video (a cycle of frames spread over
+the run would make each step a jump and the encoder slower), and memory stays small."""
 
 
 DEFAULT_SCENARIO = "default"
@@ -82,8 +84,9 @@ def export_benchmark(trajectory: Trajectory | None = None, *, frames: int = 300,
         raise RuntimeError(f"expected {frames} frame times, got {len(times)}")
     height = renderer.shape[0]
 
-    picks = np.linspace(0, len(times) - 1, PREMADE).round().astype(int)
-    premade = [renderer.frame_at(float(times[i])) for i in picks]
+    first = max(0, min(len(times) - PREMADE, len(times) // 2 - PREMADE // 2))
+    premade = [renderer.frame_at(float(t)) for t in times[first: first + PREMADE]]
+    order = list(range(len(premade))) + list(range(len(premade) - 2, 0, -1)) or [0]
 
     scratch = np.empty(renderer.shape, dtype=np.uint8)
     start = time.perf_counter()
@@ -97,7 +100,7 @@ def export_benchmark(trajectory: Trajectory | None = None, *, frames: int = 300,
         with FfmpegPipe(exe, x264_args(width, height, renderer.fps, encoded), renderer.shape) as pipe:
             for k in range(frames):
                 buf = pipe.buffer()
-                np.copyto(buf, premade[k % PREMADE])
+                np.copyto(buf, premade[order[k % len(order)]])
                 pipe.submit(buf)
         encode_s = time.perf_counter() - start
 
