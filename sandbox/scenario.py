@@ -550,6 +550,8 @@ class _Loader:
                 self.check_gotos(field, commands)
         if robot is not None and field is not None:
             self.check_start_clear(field, robot)
+        if field is not None and points is not None:
+            self.check_name_clashes(field, points)
         expect = self.read_expect(points or (), field, end_time)
 
         if ctx.problems:
@@ -844,6 +846,19 @@ class _Loader:
                 self.ctx.error(
                     "robot.start",
                     f"the robot's footprint overlaps obstacle {label} at the start (got {self._start_got(start)})",
+                )
+
+    def check_name_clashes(self, field: FieldConfig, points) -> None:
+        """An obstacle's <name>_x must not mean something else already (odo_x, p_robot_x)."""
+        taken = set(expectation_keys([p.name for p in points]))
+        for i, ob in enumerate(field.obstacles):
+            if not ob.name:
+                continue
+            clash = sorted(taken & {f"{ob.name}_x", f"{ob.name}_y", f"{ob.name}_heading"})
+            if clash:
+                self.ctx.error(
+                    f"field.obstacles[{i}].name",
+                    f'would make "{clash[0]}" ambiguous in [[expect]] and the CSV; pick another name (got {show(ob.name)})',
                 )
 
     def check_gotos(self, field: FieldConfig, commands) -> None:

@@ -380,6 +380,12 @@ CMD = "\n[[commands]]\nwait = 1\n"
             id="obstacle-shape-keys",
         ),  # fmt: skip
         pytest.param(
+            '[[points]]\nname = "p"\nx = 1\ny = 2\n[[field.obstacles]]\nname = "p_robot"\nx = 30\nwidth = 2\nheight = 2' + CMD,
+            ['demo.toml: field.obstacles[0].name: would make "p_robot_x" ambiguous in [[expect]] and the CSV; '
+             'pick another name (got "p_robot")'],
+            id="obstacle-name-clash",
+        ),  # fmt: skip
+        pytest.param(
             '[units]\nlength = "yd"\nangle = "degs"' + CMD,
             ['demo.toml: units.length: must be one of "in", "ft", "m", "cm", "mm" (got "yd")',
              'demo.toml: units.angle: must be one of "deg", "rad"; did you mean "deg"? (got "degs")'],
