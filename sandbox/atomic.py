@@ -28,6 +28,8 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     ...     _ = tmp.write_text("hello")
     >>> (d / "a.txt").read_text(), sorted(p.name for p in d.iterdir())
     ('hello', ['a.txt'])
+    >>> oct((d / "a.txt").stat().st_mode & 0o777) == oct(0o666 & ~_umask())
+    True
     """
     final = Path(final)
     final.parent.mkdir(parents=True, exist_ok=True)
@@ -36,11 +38,22 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     tmp = Path(name)
     try:
         yield tmp
+        # mkstemp makes the file private (0600); outputs are ordinary files for a person
+        # or a web server to read, so give them the mode open() would have.
+        if tmp.exists():
+            os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, final)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
         raise
+
+
+def _umask() -> int:
+    # The only portable way to read the umask is to set it and put it back.
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def write_text_atomic(final: str | os.PathLike[str], text: str) -> Path:
