@@ -198,8 +198,14 @@ def _fmt(x: float) -> str:
 _MISSING = object()
 
 
+_SYNONYMS = {"theta": "heading", "angle": "heading", "mu": "friction", "powers": "power", "rpm": "free_speed_rpm"}
+"""Words people reach for that difflib would not match to the key they mean."""
+
+
 def _suggest(key: str, allowed: Iterable[str]) -> str:
     allowed = sorted(set(allowed))
+    if _SYNONYMS.get(key) in allowed:
+        return f"unknown key; did you mean '{_SYNONYMS[key]}'?"
     close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
     if close:
         return f"unknown key; did you mean '{close[0]}'?"

@@ -111,3 +111,17 @@ def test_scenario_without_expectations_is_run_and_reported(tmp_path, capsys):
     out = capsys.readouterr().out
     assert ["plain", "ran;", "no", "[[expect]]", "blocks"] in [line.split() for line in out.splitlines()]
     assert out.strip().endswith("1 scenario, 0 expectations: 0 passed, 0 failed")
+
+
+def test_a_crashing_scenario_is_reported_in_its_row_and_exits_1(tmp_path, monkeypatch, capsys):
+    import sandbox.testing
+
+    def broken(config):
+        raise RuntimeError("solver blew up")
+
+    monkeypatch.setattr(sandbox.testing, "simulate", broken)
+    path = _copy(tmp_path)
+    assert main(["check", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert ["lecture-translation", "RuntimeError:", "solver", "blew", "up"] in [line.split() for line in out.splitlines()]
+    assert out.strip().endswith("1 scenario, 0 expectations: 0 passed, 0 failed, 1 scenario crashed")

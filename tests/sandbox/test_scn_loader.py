@@ -308,6 +308,11 @@ CMD = "\n[[commands]]\nwait = 1\n"
              "points, render, robot, seed, sim, units (got 1)"],
             id="unknown-key-no-near-match",
         ),  # fmt: skip
+        pytest.param(
+            "[robot]\nstart = { x = 0, y = 0, theta = 90 }" + CMD,
+            ["demo.toml: robot.start.theta: unknown key; did you mean 'heading'? (got 90)"],
+            id="unknown-key-synonym",
+        ),
         pytest.param('[robot]\nmass = "heavy"' + CMD, ['demo.toml: robot.mass: must be a number (got "heavy")'], id="wrong-type"),
         pytest.param("robot = 3" + CMD, ["demo.toml: robot: must be a table (got 3)"], id="table-type"),
         pytest.param("[field]\nwalls = 1" + CMD, ["demo.toml: field.walls: must be true or false (got 1)"], id="bool-type"),
