@@ -34,7 +34,8 @@ WHEEL_NAMES = ("lf", "lb", "rb", "rf")
 """The lecture's wheel order, used everywhere: left-front, left-back, right-back, right-front."""
 
 LAYERS = ("field", "robot", "axes", "camera", "points", "vectors", "forces", "trail", "odometry", "hud")
-"""Renderer layers, in drawing order. `[render] layers` picks a subset."""
+"""Renderer layer names. `[render] layers` picks a subset; the renderer stacks them in its own
+order so that nothing important is hidden (the HUD panel last)."""
 
 
 @dataclass(frozen=True, slots=True)
