@@ -145,6 +145,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("sandbox: interrupted; no partial output was kept", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # `sandbox check ... | head`: the reader left; say nothing more, and keep Python's
+        # exit-time flush from raising again.
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return EXIT_FAILED
 
 
 # ----------------------------------------------------------------------------- run
