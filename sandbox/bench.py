@@ -1,4 +1,5 @@
-"""Benchmarks that print figures: ``python -m sandbox.bench``.
+"""Benchmarks that print figures: ``python -m sandbox.bench`` (``--only physics`` or
+``--only export`` for one section).
 
 Physics: a 60 s scenario at 240 Hz physics / 50 Hz control (a robot touring gotos on the
 standard field, no rendering), timed against a bare pymunk loop over the same bodies
@@ -21,10 +22,13 @@ from dataclasses import dataclass
 
 import pymunk
 
+from kinematics import MecanumKinematics
+from kinematics.odometry import MecanumOdometry
 from sandbox.config import INCH, GotoCommand, RobotConfig, ScenarioConfig, SimConfig
 from sandbox.physics.robot import CHASSIS_FRICTION
 from sandbox.physics.world import build_world
 from sandbox.simulation import Simulation
+from sandbox.trajectory import Trajectory
 
 BENCH_SECONDS = 60.0
 PHYSICS_HZ = 240.0
@@ -77,17 +81,46 @@ def _bare_loop(config: ScenarioConfig) -> float:
     return time.perf_counter() - start
 
 
-def _simulation(config: ScenarioConfig) -> float:
+def _simulation(config: ScenarioConfig) -> tuple[float, Trajectory]:
     start = time.perf_counter()
-    Simulation(config).run()
+    trajectory = Simulation(config).run()
+    return time.perf_counter() - start, trajectory
+
+
+def _odometry_replay(trajectory: Trajectory) -> float:
+    """Seconds the run spent in odometry: the same encoder readings through a fresh
+    `MecanumOdometry`, one `update` per control tick, as the simulation does."""
+    robot = trajectory.config.robot
+    odometry = MecanumOdometry(
+        MecanumKinematics(robot.wheel_radius, robot.half_track, robot.half_wheelbase), robot.start, method="exp"
+    )
+    readings = [tuple(row) for row in trajectory.wheel_angles[1:].tolist()]
+    start = time.perf_counter()
+    for angles in readings:
+        odometry.update(angles)
+    return time.perf_counter() - start
+
+
+def _drivetrain_only(config: ScenarioConfig) -> float:
+    """Seconds for the physics steps alone (wheel model + pymunk), no control or recording."""
+    sim = Simulation(config)
+    sim.drivetrain.set_powers((-0.3, -0.3, 0.3, 0.3))  # spin in place: never reaches a wall
+    step = sim.drivetrain.step
+    steps = int(round(config.duration * config.sim.physics_hz))
+    start = time.perf_counter()
+    for _ in range(steps):
+        step()
     return time.perf_counter() - start
 
 
 @dataclass(frozen=True, slots=True)
 class PhysicsFigures:
     steps: int
+    ticks: int
     sim_seconds: float
     bare_seconds: float
+    odometry_seconds: float
+    drivetrain_seconds: float
 
     @property
     def steps_per_second(self) -> float:
@@ -103,13 +136,19 @@ class PhysicsFigures:
 
 
 def physics_figures(repeats: int = 3, seconds: float = BENCH_SECONDS) -> PhysicsFigures:
-    """Best-of-`repeats` timings of the simulation and the bare loop, interleaved."""
+    """Best-of-`repeats` timings of the simulation and the bare loop, interleaved, with
+    the odometry's and the bare drivetrain's share measured alongside."""
     config = bench_scenario(seconds)
-    sim_best = bare_best = math.inf
+    sim_best = bare_best = odo_best = drive_best = math.inf
+    ticks = 0
     for _ in range(repeats):
         bare_best = min(bare_best, _bare_loop(config))
-        sim_best = min(sim_best, _simulation(config))
-    return PhysicsFigures(int(round(seconds * PHYSICS_HZ)), sim_best, bare_best)
+        elapsed, trajectory = _simulation(config)
+        sim_best = min(sim_best, elapsed)
+        ticks = len(trajectory) - 1
+        odo_best = min(odo_best, _odometry_replay(trajectory))
+        drive_best = min(drive_best, _drivetrain_only(config))
+    return PhysicsFigures(int(round(seconds * PHYSICS_HZ)), ticks, sim_best, bare_best, odo_best, drive_best)
 
 
 def _physics_section(args: argparse.Namespace) -> list[str]:
@@ -122,14 +161,41 @@ def _physics_section(args: argparse.Namespace) -> list[str]:
         f"({args.seconds / figures.sim_seconds:.0f}x real time)",
         f"  bare pymunk {figures.bare_seconds:8.3f} s  {figures.bare_steps_per_second:10.0f} steps/s",
         f"  ratio       {figures.ratio:8.2f}  (goal <= {RATIO_GOAL:g}: {verdict})",
+        "  where the time goes (same run, best of each):",
+        f"    physics steps alone (wheel model + pymunk) {figures.drivetrain_seconds:6.3f} s  "
+        f"{1e6 * figures.drivetrain_seconds / figures.steps:5.2f} us/step  "
+        f"({figures.drivetrain_seconds / figures.bare_seconds:.2f}x bare)",
+        f"    odometry, {figures.ticks} MecanumOdometry.update calls   {figures.odometry_seconds:6.3f} s  "
+        f"{1e6 * figures.odometry_seconds / max(figures.ticks, 1):5.1f} us/call",
+        f"    everything but odometry                     {figures.sim_seconds - figures.odometry_seconds:6.3f} s  "
+        f"({(figures.sim_seconds - figures.odometry_seconds) / figures.bare_seconds:.2f}x bare)",
+    ]
+
+
+def _export_section(args: argparse.Namespace) -> list[str]:
+    """The renderer's export benchmark (`sandbox.render.bench`), when ffmpeg is there."""
+    try:
+        from sandbox.render.bench import export_benchmark
+    except ImportError as exc:
+        return [f"export: skipped, the renderer is not importable ({exc})"]
+    try:
+        result = export_benchmark(frames=args.frames, verbose=False)
+    except RuntimeError as exc:
+        return [f"export: skipped ({exc})"]
+    return [
+        f"export: {result['frames']} frames at {result['width']}x{result['height']}",
+        f"  drawing only  {result['draw_fps']:7.1f} frames/s",
+        f"  encoder only  {result['encode_fps']:7.1f} frames/s",
+        f"  full export   {result['export_fps']:7.1f} frames/s",
+        f"  encoder-only / full-export time {result['ratio']:.2f}",
     ]
 
 
 Section = Callable[[argparse.Namespace], list[str]]
 
-SECTIONS: dict[str, Section] = {"physics": _physics_section}
-"""Benchmark sections in the order they run. Another benchmark (the export one) adds its
-entry here: a function taking the parsed arguments and returning the lines to print."""
+SECTIONS: dict[str, Section] = {"physics": _physics_section, "export": _export_section}
+"""Benchmark sections in the order they run: a function taking the parsed arguments and
+returning the lines to print. A new benchmark adds its entry here."""
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -137,9 +203,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--only", choices=sorted(SECTIONS), action="append", help="run only this section (repeatable)")
     parser.add_argument("--repeats", type=int, default=3, help="timed repeats per measurement; best is reported")
     parser.add_argument("--seconds", type=float, default=BENCH_SECONDS, help="simulated seconds for the physics run")
+    parser.add_argument("--frames", type=int, default=300, help="frames for the export benchmark")
     args = parser.parse_args(argv)
-    if args.repeats < 1 or not args.seconds > 0:
-        parser.error(f"--repeats must be >= 1 and --seconds > 0, got {args.repeats} and {args.seconds}")
+    if args.repeats < 1 or not args.seconds > 0 or args.frames < 2:
+        parser.error(
+            f"--repeats must be >= 1, --seconds > 0 and --frames >= 2; got {args.repeats}, {args.seconds}, {args.frames}"
+        )
     for name in args.only or list(SECTIONS):
         for line in SECTIONS[name](args):
             print(line, flush=True)

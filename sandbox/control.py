@@ -130,18 +130,17 @@ class Controller:
         while not self.finished:
             command = self.commands[self._index]
             elapsed = tick - self._start_tick
-            if elapsed >= self._ticks[self._index] or (
-                isinstance(command, GotoCommand) and self._arrived(command, pose, twist)
-            ):
+            error = self._error(command, pose) if isinstance(command, GotoCommand) else None
+            if elapsed >= self._ticks[self._index] or (error is not None and self._arrived(command, error, twist)):
                 self._index += 1
                 self._start_tick = tick
                 continue
-            self.powers = self._powers(command, pose, twist)
+            self.powers = self._powers(command, pose, twist, error)
             return self.powers
         self.powers = (0.0, 0.0, 0.0, 0.0)
         return self.powers
 
-    def _powers(self, command: Command, pose, twist) -> tuple[float, ...]:
+    def _powers(self, command: Command, pose, twist, error) -> tuple[float, ...]:
         if isinstance(command, PowerCommand):
             return tuple(min(1.0, max(-1.0, float(p))) for p in command.powers)
         if isinstance(command, WaitCommand):
@@ -152,7 +151,7 @@ class Controller:
                 c, s = math.cos(pose[2]), math.sin(pose[2])
                 forward, strafe = c * forward + s * strafe, c * strafe - s * forward
             return self._mixed(forward, strafe, command.turn)
-        ex, ey, eh = self._error(command, pose)
+        ex, ey, eh = error
         vmax, _, wmax = self._free_twist
         forward = (K_P * ex - K_D * twist[0]) / vmax
         strafe = (K_P * ey - K_D * twist[1]) / vmax
@@ -173,8 +172,9 @@ class Controller:
         c, s = math.cos(pose[2]), math.sin(pose[2])
         return c * dx + s * dy, c * dy - s * dx, _wrap(command.heading - pose[2])
 
-    def _arrived(self, command: GotoCommand, pose, twist) -> bool:
-        ex, ey, eh = self._error(command, pose)
+    @staticmethod
+    def _arrived(command: GotoCommand, error, twist) -> bool:
+        ex, ey, eh = error
         return (
             math.hypot(ex, ey) <= command.position_tolerance
             and abs(eh) <= command.heading_tolerance

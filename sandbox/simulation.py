@@ -86,7 +86,7 @@ class Simulation:
             name: []
             for name in (
                 "t", "pose", "twist", "wheel_speeds", "powers", "wheel_forces", "slip", "odometry",
-                "contacts", "obstacle_poses", "points_robot", "points_camera", "points_in_view",
+                "contacts", "obstacle_poses", "points_robot", "wheel_angles", "points_camera", "points_in_view",
             )
         }
         self._control()
@@ -169,13 +169,16 @@ class Simulation:
         rows["twist"].append((drive.vx, drive.vy, drive.omega))
         rows["wheel_speeds"].append(tuple(drive.wheel_speeds))
         rows["powers"].append(tuple(drive.powers))
-        rows["wheel_forces"].append(tuple(drive.wheel_forces()) if self._steps else (0.0, 0.0, 0.0, 0.0))
+        rows["wheel_forces"].append(drive.wheel_forces() if self._steps else (0.0, 0.0, 0.0, 0.0))
         rows["slip"].append(tuple(self._slip_since_row))
         self._slip_since_row = [False, False, False, False]
-        odo = self.odometry.update(list(drive.wheel_angles)) if self._steps else self.odometry.pose
+        angles = tuple(drive.wheel_angles)
+        rows["wheel_angles"].append(angles)
+        odo = self.odometry.update(angles) if self._steps else self.odometry.pose
         rows["odometry"].append((odo.x, odo.y, odo.theta))
         rows["contacts"].append(self._contacts())
-        rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.obstacles))
+        if self.world.obstacles:
+            rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.obstacles))
         if len(self._points_field):
             rows["points_robot"].append(field_to_robot(pose, self._points_field))
             if self._camera_mount is not None:
@@ -224,10 +227,11 @@ class Simulation:
             slip=np.array(rows["slip"], dtype=bool).reshape(n, 4),
             odometry=np.array(rows["odometry"], dtype=float).reshape(n, 3),
             contacts=np.array(rows["contacts"], dtype=int).reshape(n),
-            obstacle_poses=np.array(rows["obstacle_poses"], dtype=float).reshape(n, k, 3),
+            obstacle_poses=np.array(rows["obstacle_poses"], dtype=float).reshape(n, k, 3) if k else np.zeros((n, 0, 3)),
             points_robot=points_robot.reshape(n, p, 2),
             points_camera=points_camera,
             points_in_view=points_in_view,
+            wheel_angles=np.array(rows["wheel_angles"], dtype=float).reshape(n, 4),
         )
 
 

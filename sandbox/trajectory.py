@@ -27,6 +27,8 @@ obstacle_poses     (N, K, 3)    x, y, theta of each obstacle; field frame
 points_robot       (N, P, 2)    each tracked point in the robot frame (m)
 points_camera      (N, P, 2)    each tracked point in the camera frame, or None
 points_in_view     (N, P)       bool, inside the camera's field of view, or None
+wheel_angles       (N, 4)       rad, lf lb rb rf, the encoder readings odometry integrates,
+                                or None
 =================  ===========  ==========================================================
 """
 
@@ -62,6 +64,7 @@ class Trajectory:
     points_robot: np.ndarray
     points_camera: np.ndarray | None = None
     points_in_view: np.ndarray | None = None
+    wheel_angles: np.ndarray | None = None
 
     @property
     def point_names(self) -> tuple[str, ...]:
@@ -129,8 +132,9 @@ class Trajectory:
         second, wheel speeds in angle units per second, powers in [-1, 1], forces in N,
         slip and in-view flags as bool, contacts as int. Order: t, x, y, heading, vx, vy,
         omega, w_lf, w_lb, w_rb, w_rf, `<point>_robot_x/_y` per point, then p_*, f_*,
-        slip_*, odo_x, odo_y, odo_heading, contacts, `<point>_camera_x/_y/_in_view` (with
-        a camera) and `<obstacle>_x/_y/_heading` per obstacle.
+        slip_*, odo_x, odo_y, odo_heading, enc_* (encoder angles, angle units), contacts,
+        `<point>_camera_x/_y/_in_view` (with a camera) and `<obstacle>_x/_y/_heading` per
+        obstacle (named by its `name`, else obstacle<k>).
         """
         units = self.config.units
         length, angle = units.length_from_si, units.angle_from_si
@@ -157,6 +161,9 @@ class Trajectory:
         cols["odo_x"] = length(self.odometry[:, 0])
         cols["odo_y"] = length(self.odometry[:, 1])
         cols["odo_heading"] = angle(self.odometry[:, 2])
+        if self.wheel_angles is not None:
+            for i, wheel in enumerate(WHEEL_NAMES):
+                cols[f"enc_{wheel}"] = angle(self.wheel_angles[:, i])
         cols["contacts"] = self.contacts
         if self.points_camera is not None and self.points_in_view is not None:
             for k, name in enumerate(self.point_names):
@@ -164,6 +171,8 @@ class Trajectory:
                 cols[f"{name}_camera_y"] = length(self.points_camera[:, k, 1])
                 cols[f"{name}_camera_in_view"] = self.points_in_view[:, k]
         for k, name in enumerate(self._obstacle_names()):
+            if {f"{name}_x", f"{name}_y", f"{name}_heading"} & cols.keys():
+                name = f"obstacle{k}_{name}"  # an obstacle called "odo" must not hide odo_x
             cols[f"{name}_x"] = length(self.obstacle_poses[:, k, 0])
             cols[f"{name}_y"] = length(self.obstacle_poses[:, k, 1])
             cols[f"{name}_heading"] = angle(self.obstacle_poses[:, k, 2])

@@ -88,6 +88,7 @@ class Drivetrain:
         "_friction", "_brake", "_inv_j",
         "powers", "wheel_speeds", "wheel_angles", "ground_torques", "motor_torques", "slip",
         "vx", "vy", "omega", "_slipped", "_coasting", "_space_step", "_apply", "_unit_forces", "_points",
+        "_force_per_torque",
     )
 
     def __init__(self, robot: RobotConfig, space: pymunk.Space, dt: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
@@ -136,6 +137,7 @@ class Drivetrain:
         self._friction = self.motor.friction_torque
         self._brake = robot.zero_power == "brake"
         self._inv_j = 1.0 / self.inertia
+        self._force_per_torque = math.sqrt(2.0) / r
 
         self.powers = [0.0, 0.0, 0.0, 0.0]
         self.wheel_speeds = [0.0, 0.0, 0.0, 0.0]
@@ -157,10 +159,11 @@ class Drivetrain:
         """Largest force magnitude one wheel can put on the floor, N (mu m g / 4)."""
         return self._cap * math.sqrt(2.0) / self.kinematics.wheel_radius
 
-    def wheel_forces(self) -> list[float]:
+    def wheel_forces(self) -> tuple[float, float, float, float]:
         """Last step's signed force of each wheel along its traction direction, N."""
-        k = math.sqrt(2.0) / self.kinematics.wheel_radius
-        return [k * t for t in self.ground_torques]
+        k = self._force_per_torque
+        t0, t1, t2, t3 = self.ground_torques
+        return (k * t0, k * t1, k * t2, k * t3)
 
     def set_powers(self, powers) -> None:
         """Commanded power per wheel (lf, lb, rb, rf), clipped to [-1, 1]."""
