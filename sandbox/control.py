@@ -159,11 +159,16 @@ class Controller:
         return self._mixed(forward, strafe, turn)
 
     def _mixed(self, forward: float, strafe: float, turn: float) -> tuple[float, ...]:
-        powers = [row[0] * forward + row[1] * strafe + row[2] * turn for row in self._mix]
-        peak = max(abs(p) for p in powers)
+        (a0, b0, c0), (a1, b1, c1), (a2, b2, c2), (a3, b3, c3) = self._mix
+        p0 = a0 * forward + b0 * strafe + c0 * turn
+        p1 = a1 * forward + b1 * strafe + c1 * turn
+        p2 = a2 * forward + b2 * strafe + c2 * turn
+        p3 = a3 * forward + b3 * strafe + c3 * turn
+        peak = max(abs(p0), abs(p1), abs(p2), abs(p3))
         if peak > 1.0:
-            powers = [p / peak for p in powers]
-        return tuple(powers)
+            # Desaturate: scale all four together, keeping the direction of motion.
+            return (p0 / peak, p1 / peak, p2 / peak, p3 / peak)
+        return (p0, p1, p2, p3)
 
     @staticmethod
     def _error(command: GotoCommand, pose) -> tuple[float, float, float]:

@@ -172,10 +172,7 @@ class Simulation:
         rows["wheel_forces"].append(drive.wheel_forces() if self._steps else (0.0, 0.0, 0.0, 0.0))
         rows["slip"].append(tuple(self._slip_since_row))
         self._slip_since_row = [False, False, False, False]
-        angles = tuple(drive.wheel_angles)
-        rows["wheel_angles"].append(angles)
-        odo = self.odometry.update(angles) if self._steps else self.odometry.pose
-        rows["odometry"].append((odo.x, odo.y, odo.theta))
+        rows["wheel_angles"].append(tuple(drive.wheel_angles))
         rows["contacts"].append(self._contacts())
         if self.world.obstacles:
             rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.obstacles))
@@ -200,8 +197,23 @@ class Simulation:
         self.drivetrain.body.each_arbiter(add)
         return count[0]
 
+    def _fold_odometry(self) -> None:
+        """Bring the odometry column up to the last recorded row.
+
+        Odometry reads only the encoder angles recorded at each tick and nothing in the run
+        depends on it, so it is folded in here, one `MecanumOdometry.update` per tick in
+        tick order, giving the same numbers as updating inside the loop (and running
+        faster, with the kinematics code warm in the cache).
+        """
+        rows = self._rows
+        odometry_rows = rows["odometry"]
+        for angles in rows["wheel_angles"][len(odometry_rows):]:
+            odo = self.odometry.update(angles) if odometry_rows else self.odometry.pose
+            odometry_rows.append((odo.x, odo.y, odo.theta))
+
     def trajectory(self) -> Trajectory:
         """The rows recorded so far as a Trajectory (a copy; the run may go on)."""
+        self._fold_odometry()
         rows = self._rows
         n = len(rows["t"])
         p = len(self._points_field)
