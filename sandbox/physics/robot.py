@@ -78,8 +78,8 @@ class Drivetrain:
     """The chassis body and the four wheels' state; mutable, one per simulation.
 
     :meth:`step` advances the whole space by one physics step (it calls ``space.step``).
-    Everything inside those two runs on plain Python floats precomputed here, because
-    numpy calls on 3-vectors cost microseconds each and this runs at the physics rate.
+    It runs on plain Python floats precomputed here, because numpy calls on 3-vectors
+    cost microseconds each and this runs at the physics rate.
     """
 
     __slots__ = (
@@ -101,7 +101,9 @@ class Drivetrain:
         self.dt = _positive(dt, "physics time step")
         if robot.zero_power not in ("brake", "float"):
             raise ValueError(f"robot zero_power must be 'brake' or 'float', got {robot.zero_power!r}")
-        self.kinematics = MecanumKinematics(r, _positive(robot.half_track, "half_track"), _positive(robot.half_wheelbase, "half_wheelbase"))
+        self.kinematics = MecanumKinematics(
+            r, _positive(robot.half_track, "half_track"), _positive(robot.half_wheelbase, "half_wheelbase")
+        )
         self.motor = DCMotor(robot.motor)
         if self.motor.damping * self.dt / self.inertia > 1.0:
             raise ValueError(
