@@ -10,7 +10,10 @@ counterpart), so the floor drags each element at no more than mu * g.
 Collision settings are for SI units. pymunk's default `collision_slop` (0.1) is meant for
 pixel units and would let shapes overlap by 10 cm here; 0.5 mm keeps contacts resting
 without visible penetration. Walls are thick boxes outside the field so nothing moving
-at robot speeds (about 7 mm per physics step) can tunnel through.
+at robot speeds (about 7 mm per physics step) can tunnel through. On impact a body
+overlaps a wall by up to about one physics step of travel, v / physics_hz (6.5 mm for
+the strafer at full speed and 240 Hz; measured below 4 mm), which the solver then
+pushes back out; faster robots want a higher physics rate.
 """
 
 from __future__ import annotations
