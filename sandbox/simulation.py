@@ -89,8 +89,9 @@ class Simulation:
                 "contacts", "obstacle_poses", "points_robot", "wheel_angles", "points_camera", "points_in_view",
             )
         }
-        self._control()
-        self._record()
+        pose = self._true_pose()
+        self._control(pose)
+        self._record(pose)
         if self._finished_now():
             self._done = True
 
@@ -121,9 +122,12 @@ class Simulation:
             return self.controller.finished
         return self._steps >= self._end_steps
 
-    def _control(self) -> None:
+    def _true_pose(self) -> tuple[float, float, float]:
         body = self.drivetrain.body
-        pose = (body.position.x, body.position.y, body.angle)
+        x, y = body.position
+        return (x, y, body.angle)
+
+    def _control(self, pose: tuple[float, float, float]) -> None:
         twist = (self.drivetrain.vx, self.drivetrain.vy, self.drivetrain.omega)
         self.drivetrain.set_powers(self.controller.update(self._tick, pose, twist))
 
@@ -142,12 +146,13 @@ class Simulation:
             if drive_step():
                 slip_seen[:] = [a or b for a, b in zip(slip_seen, drive.slip)]
         self._steps = target
+        pose = self._true_pose()
         if on_tick:
             self._tick += 1
-            self._control()
+            self._control(pose)
         else:
             drive.set_powers((0.0, 0.0, 0.0, 0.0))
-        self._record()
+        self._record(pose)
         if not on_tick or self._finished_now():
             self._done = True
 
@@ -159,11 +164,9 @@ class Simulation:
 
     # -- recording -----------------------------------------------------------------------
 
-    def _record(self) -> None:
+    def _record(self, pose: tuple[float, float, float]) -> None:
         rows = self._rows
         drive = self.drivetrain
-        body = drive.body
-        pose = (body.position.x, body.position.y, body.angle)
         rows["t"].append(self._steps / self.physics_hz)
         rows["pose"].append(pose)
         rows["twist"].append((drive.vx, drive.vy, drive.omega))
