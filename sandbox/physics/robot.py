@@ -88,7 +88,7 @@ class Drivetrain:
         "_friction", "_brake", "_inv_j",
         "powers", "wheel_speeds", "wheel_angles", "ground_torques", "motor_torques", "slip",
         "vx", "vy", "omega", "_slipped", "_coasting", "_space_step", "_apply", "_unit_forces", "_points",
-        "_force_per_torque",
+        "_force_per_torque", "_h_flat", "_ainv_flat",
     )
 
     def __init__(self, robot: RobotConfig, space: pymunk.Space, dt: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
@@ -126,6 +126,9 @@ class Drivetrain:
         self._a = tuple(tuple(float(v) for v in row) for row in a)
         self._ainv = tuple(tuple(float(v) for v in row) for row in np.linalg.inv(a))
         self._h = tuple(tuple(float(v) for v in row) for row in h_ik)
+        # Flat copies: unpacking one flat tuple per step is cheaper than nested ones.
+        self._h_flat = tuple(v for row in self._h for v in row)
+        self._ainv_flat = tuple(v for row in self._ainv for v in row)
         # Chassis force per unit ground torque: the wheel's row of H_ik without the moment term.
         self._fx = tuple(float(v) for v in h_ik[:, 0])
         self._fy = tuple(float(v) for v in h_ik[:, 1])
@@ -204,13 +207,13 @@ class Drivetrain:
         c, s = math.cos(turn), math.sin(turn)
         vx = c * self.vx + s * self.vy
         vy = c * self.vy - s * self.vx
-        (h00, h01, h02), (h10, h11, h12), (h20, h21, h22), (h30, h31, h32) = self._h
+        h00, h01, h02, h10, h11, h12, h20, h21, h22, h30, h31, h32 = self._h_flat
         inv_dt, inv_j = 1.0 / dt, self._inv_j
         r0 = (w0 - (h00 * vx + h01 * vy + h02 * om)) * inv_dt + m0 * inv_j
         r1 = (w1 - (h10 * vx + h11 * vy + h12 * om)) * inv_dt + m1 * inv_j
         r2 = (w2 - (h20 * vx + h21 * vy + h22 * om)) * inv_dt + m2 * inv_j
         r3 = (w3 - (h30 * vx + h31 * vy + h32 * om)) * inv_dt + m3 * inv_j
-        (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23), (a30, a31, a32, a33) = self._ainv
+        a00, a01, a02, a03, a10, a11, a12, a13, a20, a21, a22, a23, a30, a31, a32, a33 = self._ainv_flat
         t0 = a00 * r0 + a01 * r1 + a02 * r2 + a03 * r3
         t1 = a10 * r0 + a11 * r1 + a12 * r2 + a13 * r3
         t2 = a20 * r0 + a21 * r1 + a22 * r2 + a23 * r3
