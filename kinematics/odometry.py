@@ -24,7 +24,7 @@ import numpy as np
 
 from kinematics import _validate
 from kinematics.mecanum import MecanumKinematics, WheelSpeeds
-from kinematics.state import Pose, Twist
+from kinematics.state import Pose, Twist, exp_coordinates
 from kinematics.transforms import cos_sin
 
 __all__ = ["MecanumOdometry", "euler_step", "exp_step"]
@@ -122,6 +122,53 @@ class MecanumOdometry:
         self._pose = step(self._pose, displacement)
         self._wheel_angles = angles
         return self._pose
+
+    def update_many(self, wheel_angles: Any) -> np.ndarray:
+        """Fold in a run of encoder readings at once; return the pose after each one.
+
+        The same integration as calling :meth:`update` once per row, with the wheel-delta
+        to body-displacement product done for all rows in one matrix multiply and the
+        steps on plain floats: a recorded run's odometry costs microseconds, not a Pose
+        and a Twist per tick.
+
+        Parameters
+        ----------
+        wheel_angles : array_like, shape (N, 4)
+            Absolute encoder angles (rad, lf lb rb rf), oldest first.
+
+        Returns
+        -------
+        np.ndarray, shape (N, 3)
+            Field-frame (x, y, theta) after each reading.
+
+        >>> drive = MecanumKinematics(wheel_radius=1.0, half_track=0.5, half_wheelbase=0.5)
+        >>> MecanumOdometry(drive, Pose(0, 0, 0)).update_many([[1, 1, 1, 1], [2, 2, 2, 2]])
+        array([[1., 0., 0.],
+               [2., 0., 0.]])
+        """
+        angles = np.asarray(wheel_angles, dtype=float)
+        if angles.ndim != 2 or angles.shape[1] != 4:
+            raise ValueError(f"wheel_angles must have shape (N, 4), got shape {angles.shape}")
+        if not np.all(np.isfinite(angles)):
+            raise ValueError(f"wheel_angles must be finite, got {angles[~np.isfinite(angles)][0]!r}")
+        if len(angles) == 0:
+            return np.zeros((0, 3))
+        deltas = np.diff(angles, axis=0, prepend=self._wheel_angles[np.newaxis, :])
+        displacements = (deltas @ self._kinematics.forward_matrix.T).tolist()
+        x, y, theta = self._pose.x, self._pose.y, self._pose.theta
+        poses = []
+        if self._method == "exp":
+            for dx, dy, dtheta in displacements:
+                x, y, theta = exp_coordinates(x, y, theta, dx, dy, dtheta)
+                poses.append((x, y, theta))
+        else:
+            for dx, dy, dtheta in displacements:
+                c, s = cos_sin(theta)
+                x, y, theta = x + c * dx - s * dy, y + s * dx + c * dy, theta + dtheta
+                poses.append((x, y, theta))
+        self._pose = Pose(x, y, theta)
+        self._wheel_angles = angles[-1].copy()
+        return np.array(poses)
 
     def __repr__(self) -> str:
         return f"MecanumOdometry(method={self._method!r}, pose={self._pose!r})"

@@ -44,6 +44,23 @@ def _exp_coefficients(angle: float) -> tuple[float, float]:
     return cos_sin(angle)[1] / angle, 2.0 * half_sin * half_sin / angle
 
 
+def exp_coordinates(
+    x: float, y: float, theta: float, dx: float, dy: float, dtheta: float
+) -> tuple[float, float, float]:
+    """:meth:`Pose.exp` on plain floats: pose (x, y, theta) moved by the body displacement
+    (dx, dy, dtheta). For loops that integrate many steps (odometry) without building
+    a Pose per step; `Pose.exp` itself is this function.
+
+    >>> exp_coordinates(0.0, 0.0, 0.0, math.pi, 0.0, math.pi)
+    (0.0, 2.0, 3.141592653589793)
+    """
+    a, b = _exp_coefficients(dtheta)
+    step_x = a * dx - b * dy
+    step_y = b * dx + a * dy
+    c, s = cos_sin(theta)
+    return (x + c * step_x - s * step_y, y + s * step_x + c * step_y, theta + dtheta)
+
+
 def _log_coefficient(angle: float) -> float:
     """``(a/2) cot(a/2)``, the diagonal of the inverse of the exponential's V matrix."""
     if abs(angle) < _SERIES_BELOW:
@@ -225,16 +242,7 @@ class Pose:
         if not isinstance(twist, Twist):
             raise ValueError(f"twist must be a Twist, got {type(twist).__name__}")
         dt = _validate.finite_float(dt, "dt")
-        dx, dy, angle = twist.vx * dt, twist.vy * dt, twist.omega * dt
-        a, b = _exp_coefficients(angle)
-        step_x = a * dx - b * dy
-        step_y = b * dx + a * dy
-        c, s = cos_sin(self.theta)
-        return Pose(
-            self.x + c * step_x - s * step_y,
-            self.y + s * step_x + c * step_y,
-            self.theta + angle,
-        )
+        return Pose(*exp_coordinates(self.x, self.y, self.theta, twist.vx * dt, twist.vy * dt, twist.omega * dt))
 
     def log(self, dt: float = 1.0) -> Twist:
         """The body twist that, held for ``dt`` from the origin, ends on this pose.

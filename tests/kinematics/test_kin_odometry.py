@@ -138,3 +138,23 @@ def test_bad_odometry_input():
         odometry.update([0, 0, float("nan"), 0])
     with pytest.raises(ValueError, match=r"displacement must be a Twist, got list"):
         euler_step(Pose(), [0, 0, 0])
+
+
+@pytest.mark.parametrize("method", ["exp", "euler"])
+def test_update_many_matches_one_update_per_reading(method):
+    rng = np.random.default_rng(20261214)
+    drive = MecanumKinematics(wheel_radius=0.048, half_track=0.168, half_wheelbase=0.168)
+    angles = np.cumsum(rng.normal(0.0, 0.3, size=(200, 4)), axis=0)
+    one_by_one = MecanumOdometry(drive, Pose(0.3, -0.2, 0.5), method=method)
+    batched = MecanumOdometry(drive, Pose(0.3, -0.2, 0.5), method=method)
+    expected = np.array([one_by_one.update(a).as_vector() for a in angles])
+    # Split in two so the second call must continue from the first one's state.
+    got = np.vstack([batched.update_many(angles[:77]), batched.update_many(angles[77:])])
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
+    assert batched.pose.theta == pytest.approx(one_by_one.pose.theta, abs=1e-12)
+
+
+def test_update_many_rejects_wrong_shape():
+    drive = MecanumKinematics(wheel_radius=0.048, half_track=0.168, half_wheelbase=0.168)
+    with pytest.raises(ValueError, match=r"wheel_angles must have shape \(N, 4\), got shape \(4,\)"):
+        MecanumOdometry(drive, Pose(0, 0, 0)).update_many([1.0, 2.0, 3.0, 4.0])
