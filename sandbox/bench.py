@@ -89,15 +89,14 @@ def _simulation(config: ScenarioConfig) -> tuple[float, Trajectory]:
 
 def _odometry_replay(trajectory: Trajectory) -> float:
     """Seconds the run spent in odometry: the same encoder readings through a fresh
-    `MecanumOdometry`, one `update` per control tick, as the simulation does."""
+    `MecanumOdometry.update_many`, as the simulation does when it builds the trajectory."""
     robot = trajectory.config.robot
     odometry = MecanumOdometry(
         MecanumKinematics(robot.wheel_radius, robot.half_track, robot.half_wheelbase), robot.start, method="exp"
     )
-    readings = [tuple(row) for row in trajectory.wheel_angles[1:].tolist()]
+    readings = trajectory.wheel_angles[1:]
     start = time.perf_counter()
-    for angles in readings:
-        odometry.update(angles)
+    odometry.update_many(readings)
     return time.perf_counter() - start
 
 
@@ -165,8 +164,8 @@ def _physics_section(args: argparse.Namespace) -> list[str]:
         f"    physics steps alone (wheel model + pymunk) {figures.drivetrain_seconds:6.3f} s  "
         f"{1e6 * figures.drivetrain_seconds / figures.steps:5.2f} us/step  "
         f"({figures.drivetrain_seconds / figures.bare_seconds:.2f}x bare)",
-        f"    odometry, {figures.ticks} MecanumOdometry.update calls   {figures.odometry_seconds:6.3f} s  "
-        f"{1e6 * figures.odometry_seconds / max(figures.ticks, 1):5.1f} us/call",
+        f"    odometry, {figures.ticks} ticks in one update_many      {figures.odometry_seconds:6.3f} s  "
+        f"{1e6 * figures.odometry_seconds / max(figures.ticks, 1):5.1f} us/tick",
         f"    everything but odometry                     {figures.sim_seconds - figures.odometry_seconds:6.3f} s  "
         f"({(figures.sim_seconds - figures.odometry_seconds) / figures.bare_seconds:.2f}x bare)",
     ]

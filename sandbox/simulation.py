@@ -204,15 +204,18 @@ class Simulation:
         """Bring the odometry column up to the last recorded row.
 
         Odometry reads only the encoder angles recorded at each tick and nothing in the run
-        depends on it, so it is folded in here, one `MecanumOdometry.update` per tick in
-        tick order, giving the same numbers as updating inside the loop (and running
-        faster, with the kinematics code warm in the cache).
+        depends on it, so the ticks not yet folded in go through one
+        `MecanumOdometry.update_many`, in tick order: the same integration as an
+        `update` per tick inside the loop, at a fraction of the cost.
         """
         rows = self._rows
         odometry_rows = rows["odometry"]
-        for angles in rows["wheel_angles"][len(odometry_rows):]:
-            odo = self.odometry.update(angles) if odometry_rows else self.odometry.pose
-            odometry_rows.append((odo.x, odo.y, odo.theta))
+        if not odometry_rows:
+            start = self.odometry.pose
+            odometry_rows.append((start.x, start.y, start.theta))
+        pending = rows["wheel_angles"][len(odometry_rows):]
+        if pending:
+            odometry_rows.extend(map(tuple, self.odometry.update_many(pending).tolist()))
 
     def trajectory(self) -> Trajectory:
         """The rows recorded so far as a Trajectory (a copy; the run may go on)."""
