@@ -11,7 +11,7 @@ def test_physics_bench_prints_steps_per_second_and_ratio(capsys):
     assert "240 steps" in out
     assert re.search(r"simulation .* steps/s", out)
     assert re.search(r"ratio\s+\d+\.\d\d", out)
-    assert "MecanumOdometry.update" in out
+    assert "update_many" in out
 
 
 def test_bench_scenario_is_sixty_seconds_of_gotos():
