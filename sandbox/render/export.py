@@ -312,6 +312,8 @@ def write_snapshots(
 ) -> list[Path]:
     """Write PNG stills at the times `[render] snapshots` names, and `final.png`.
 
+    "end" in the list is `final.png`, which is always written.
+
     A snapshot time past the end of the run (a goto can finish early) shows the final
     state, with a warning. Returns the paths written, in order, `final.png` last.
     """
@@ -320,7 +322,9 @@ def write_snapshots(
     end = renderer.end_time
     written: list[Path] = []
     for when in trajectory.config.render.snapshots:
-        t = end if when == "end" else float(when)
+        if when == "end":
+            continue  # final.png below is the end
+        t = float(when)
         if t < 0:
             raise ValueError(f"render.snapshots: time {when!r} is negative")
         if t > end + 1e-9:

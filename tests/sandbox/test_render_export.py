@@ -151,7 +151,8 @@ def test_snapshots_at_named_times_and_final(tmp_path):
     config = lecture_config(snapshots=(0.5, "end", 0.25))
     traj = make_trajectory(config, duration=1.0)
     paths = write_snapshots(traj, tmp_path / "shots")
-    assert [p.name for p in paths] == ["snapshot_0.5s.png", "snapshot_1s.png", "snapshot_0.25s.png", "final.png"]
+    # "end" is final.png, written once, last.
+    assert [p.name for p in paths] == ["snapshot_0.5s.png", "snapshot_0.25s.png", "final.png"]
     assert sorted(p.name for p in (tmp_path / "shots").iterdir()) == sorted(p.name for p in paths)
     renderer = Renderer(traj)
     np.testing.assert_array_equal(cv2.imread(str(paths[0])), renderer.frame_at(0.5))
