@@ -33,6 +33,8 @@ __all__ = [
     "homogeneous",
     "robot_from_camera",
     "robot_to_field",
+    "rotate_field_to_robot",
+    "rotate_robot_to_field",
     "rotation_matrix",
     "wrap_angle",
 ]
@@ -71,6 +73,10 @@ def wrap_angle(theta: Any) -> Any:
     >>> wrap_angle(-math.pi) == math.pi
     True
     """
+    if type(theta) is float and math.isfinite(theta):
+        # The common case, called every control tick: skip the general validation.
+        wrapped = math.remainder(theta, _TWO_PI)
+        return math.pi if wrapped <= -math.pi else wrapped
     if np.ndim(theta) == 0:
         value = _validate.finite_float(theta, "theta")
         wrapped = math.remainder(value, _TWO_PI)  # in [-pi, pi], exact
@@ -311,6 +317,32 @@ def robot_to_field(pose: Any, points_robot: Any) -> np.ndarray:
     """
     x, y, theta = _pose_parts(pose, "pose")
     return Transform(x, y, theta).apply(_validate.points(points_robot, "points_robot"))
+
+
+def rotate_field_to_robot(theta: float, x: float, y: float) -> tuple[float, float]:
+    """A field-frame vector (a velocity, an offset) in the robot frame: R(theta)^T @ (x, y).
+
+    Plain floats in and out, no validation and no quarter-turn snapping: this is for the
+    loops that run every physics or control step, where building arrays would cost more
+    than the maths. For points use :func:`field_to_robot` (it also subtracts the
+    robot's position).
+
+    >>> rotate_field_to_robot(math.radians(30), 1.0, 0.0)
+    (0.8660254037844387, -0.49999999999999994)
+    """
+    c, s = math.cos(theta), math.sin(theta)
+    return c * x + s * y, c * y - s * x
+
+
+def rotate_robot_to_field(theta: float, x: float, y: float) -> tuple[float, float]:
+    """A robot-frame vector in the field frame: R(theta) @ (x, y); the inverse of
+    :func:`rotate_field_to_robot`, on plain floats.
+
+    >>> rotate_robot_to_field(math.radians(90), 1.0, 0.0)
+    (6.123233995736766e-17, 1.0)
+    """
+    c, s = math.cos(theta), math.sin(theta)
+    return c * x - s * y, s * x + c * y
 
 
 def robot_from_camera(mount_pose: Any) -> Transform:

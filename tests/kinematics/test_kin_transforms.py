@@ -301,3 +301,14 @@ def test_quarter_turn_snapping_only_near_exact_multiples():
     # Far out (beyond 16 turns) the libm values are used as they are.
     far = 1000 * (math.pi / 2)
     assert rotation_matrix(far)[0, 0] == math.cos(far)
+
+
+def test_float_rotations_agree_with_the_transform_and_invert_each_other():
+    from kinematics.transforms import rotate_field_to_robot, rotate_robot_to_field
+
+    rng = np.random.default_rng(7)
+    for theta, x, y in rng.uniform(-7.0, 7.0, size=(50, 3)):
+        expected = Transform.from_pose(0.0, 0.0, theta).inverse() @ np.array([x, y])
+        got = rotate_field_to_robot(theta, x, y)
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(rotate_robot_to_field(theta, *got), (x, y), rtol=0, atol=1e-12)
