@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 
 from kinematics import MecanumKinematics
+from kinematics.transforms import rotate_field_to_robot, wrap_angle
 from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, ScenarioConfig, WaitCommand
 
 K_P = 4.0
@@ -47,12 +48,6 @@ def _finite(value, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise ValueError(f"{where} must be a finite number, got {value!r}")
     return float(value)
-
-
-def _wrap(angle: float) -> float:
-    """Angle in (-pi, pi]."""
-    wrapped = math.remainder(angle, 2.0 * math.pi)
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 class Controller:
@@ -148,8 +143,8 @@ class Controller:
         if isinstance(command, DriveCommand):
             forward, strafe = command.forward, command.strafe
             if command.frame == "field":
-                c, s = math.cos(pose[2]), math.sin(pose[2])
-                forward, strafe = c * forward + s * strafe, c * strafe - s * forward
+                # The stick asks for field-frame motion; the wheels need it in the robot frame.
+                forward, strafe = rotate_field_to_robot(pose[2], forward, strafe)
             return self._mixed(forward, strafe, command.turn)
         ex, ey, eh = error
         vmax, _, wmax = self._free_twist
@@ -173,9 +168,8 @@ class Controller:
     @staticmethod
     def _error(command: GotoCommand, pose) -> tuple[float, float, float]:
         """Target minus pose: position in the robot frame (m), heading wrapped (rad)."""
-        dx, dy = command.x - pose[0], command.y - pose[1]
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        return c * dx + s * dy, c * dy - s * dx, _wrap(command.heading - pose[2])
+        ex, ey = rotate_field_to_robot(pose[2], command.x - pose[0], command.y - pose[1])
+        return ex, ey, wrap_angle(command.heading - pose[2])
 
     @staticmethod
     def _arrived(command: GotoCommand, error, twist) -> bool:
