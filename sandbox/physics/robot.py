@@ -30,7 +30,7 @@ rounding, so a gripping wheel's encoder sees exactly the ground it rolls over. T
 the forces (applied in the frame at the start of the step) turn by omega*dt before the
 frame they are predicted in; that second-order mismatch, about dt^2 omega |a|, is what
 the next step's solve corrects. Where a required |tau_i| exceeds the traction cap mu N_i r / sqrt(2), the
-cap binds: a projected Gauss-Seidel pass clamps those wheels at the cap (sliding friction,
+cap binds: an exact active-set solve clamps those wheels at the cap (sliding friction,
 opposing the slip) and re-solves the others with them held. A clamped wheel slips: its
 speed follows its own dynamics, so it spins up under a hard start or against a wall and
 locks under hard braking, and odometry drifts, as on a real robot. When a collision
@@ -55,6 +55,7 @@ import numpy as np
 import pymunk
 
 from kinematics import MecanumKinematics
+from kinematics.transforms import rotate_field_to_robot
 from sandbox.config import RobotConfig
 from sandbox.motor import FLOAT_FRICTION_SMOOTHING, DCMotor
 from sandbox.physics.world import GRAVITY
@@ -66,6 +67,7 @@ CHASSIS_FRICTION = 0.3
 """Coulomb friction between the chassis bumpers and walls or game elements."""
 
 _PGS_ITERATIONS = 30
+_ACTIVE_SET_PASSES = 8
 
 
 def _positive(value: float, what: str) -> float:
@@ -86,9 +88,9 @@ class Drivetrain:
         "body", "shape", "kinematics", "motor", "dt", "inertia",
         "_h", "_ainv", "_a", "_fx", "_fy", "_px", "_py", "_cap", "_tau_stall", "_inv_free",
         "_friction", "_brake", "_inv_j",
-        "powers", "wheel_speeds", "wheel_angles", "ground_torques", "motor_torques", "slip",
+        "powers", "wheel_speeds", "wheel_angles", "ground_torques", "slip",
         "vx", "vy", "omega", "_slipped", "_coasting", "_space_step", "_apply", "_unit_forces", "_points",
-        "_force_per_torque", "_h_flat", "_ainv_flat",
+        "_force_per_torque", "_h_flat", "_ainv_flat", "_block_inverses",
     )
 
     def __init__(self, robot: RobotConfig, space: pymunk.Space, dt: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
@@ -125,6 +127,16 @@ class Drivetrain:
         a = h_ik @ m_inv @ h_ik.T + np.eye(4) / self.inertia
         self._a = tuple(tuple(float(v) for v in row) for row in a)
         self._ainv = tuple(tuple(float(v) for v in row) for row in np.linalg.inv(a))
+        # Inverses of A's principal blocks, keyed by the bitmask of the gripping wheels:
+        # the slip solve picks the one for the wheels not at the traction cap.
+        self._block_inverses = {
+            mask: tuple(
+                tuple(float(v) for v in row)
+                for row in np.linalg.inv(a[np.ix_(idx, idx)])
+            )
+            for mask in range(1, 16)
+            for idx in [[i for i in range(4) if mask >> i & 1]]
+        }
         self._h = tuple(tuple(float(v) for v in row) for row in h_ik)
         # Flat copies: unpacking one flat tuple per step is cheaper than nested ones.
         self._h_flat = tuple(v for row in self._h for v in row)
@@ -147,8 +159,7 @@ class Drivetrain:
         self.powers = [0.0, 0.0, 0.0, 0.0]
         self.wheel_speeds = [0.0, 0.0, 0.0, 0.0]
         self.wheel_angles = [0.0, 0.0, 0.0, 0.0]
-        self.ground_torques = [0.0, 0.0, 0.0, 0.0]
-        self.motor_torques = [0.0, 0.0, 0.0, 0.0]
+        self.ground_torques = (0.0, 0.0, 0.0, 0.0)
         self.slip = [False, False, False, False]
         self.vx = self.vy = self.omega = 0.0
         self._slipped = False
@@ -203,10 +214,7 @@ class Drivetrain:
 
         # The twist as the body frame at the end of the step will see it (turned by omega dt).
         om = self.omega
-        turn = om * dt
-        c, s = math.cos(turn), math.sin(turn)
-        vx = c * self.vx + s * self.vy
-        vy = c * self.vy - s * self.vx
+        vx, vy = rotate_field_to_robot(om * dt, self.vx, self.vy)
         h00, h01, h02, h10, h11, h12, h20, h21, h22, h30, h31, h32 = self._h_flat
         inv_dt, inv_j = 1.0 / dt, self._inv_j
         r0 = (w0 - (h00 * vx + h01 * vy + h02 * om)) * inv_dt + m0 * inv_j
@@ -237,15 +245,11 @@ class Drivetrain:
 
         body = self.body
         vx, vy = body.velocity
-        heading = body.angle
-        c, s = math.cos(heading), math.sin(heading)
-        self.vx = c * vx + s * vy
-        self.vy = c * vy - s * vx
+        self.vx, self.vy = rotate_field_to_robot(body.angle, vx, vy)
         self.omega = body.angular_velocity
         k = dt * inv_j
         self.wheel_speeds = [w0 + k * (m0 - t0), w1 + k * (m1 - t1), w2 + k * (m2 - t2), w3 + k * (m3 - t3)]
-        self.motor_torques = [m0, m1, m2, m3]
-        self.ground_torques = [t0, t1, t2, t3]
+        self.ground_torques = (t0, t1, t2, t3)
         return slipped
 
     def _coast_torques(self) -> list[float]:
@@ -260,9 +264,45 @@ class Drivetrain:
         return out
 
     def _clamp(self, tau_free: tuple[float, ...], rhs: tuple[float, ...]) -> list[float]:
+        """Solve A tau = rhs with |tau_i| <= cap exactly; set the slip flags.
+
+        A is symmetric positive definite, so this is a small convex problem whose answer
+        has each wheel either gripping (its row of A tau = rhs holds) or at the cap (with
+        the row still asking for more in the same direction). An active-set iteration
+        finds it: clamp the wheels past the cap, solve the rest exactly with the inverse
+        of A's block for them (all 15 blocks inverted once in ``__init__``), then clamp new
+        violators and free clamped wheels that no longer push against the cap. With four
+        wheels it settles in one to three passes; projected Gauss-Seidel is the fallback
+        should it ever cycle.
+        """
+        a, cap, blocks = self._a, self._cap, self._block_inverses
+        bound = [1.0 if t > cap else -1.0 if t < -cap else 0.0 for t in tau_free]
+        for _ in range(_ACTIVE_SET_PASSES):
+            tau = [b * cap for b in bound]
+            free = [i for i in range(4) if bound[i] == 0.0]
+            if free:
+                inverse = blocks[sum(1 << i for i in free)]
+                reduced = [rhs[i] - sum(a[i][j] * tau[j] for j in range(4) if bound[j]) for i in free]
+                for row, i in zip(inverse, free):
+                    tau[i] = sum(v * r for v, r in zip(row, reduced))
+            changed = False
+            for i in range(4):
+                if bound[i] == 0.0:
+                    if tau[i] > cap or tau[i] < -cap:
+                        bound[i] = 1.0 if tau[i] > 0.0 else -1.0
+                        changed = True
+                elif (rhs[i] - sum(a[i][j] * tau[j] for j in range(4))) * bound[i] < 0.0:
+                    bound[i] = 0.0
+                    changed = True
+            if not changed:
+                self.slip = [b != 0.0 for b in bound]
+                return tau
+        return self._gauss_seidel(tau, rhs)
+
+    def _gauss_seidel(self, start: list[float], rhs: tuple[float, ...]) -> list[float]:
         """Projected Gauss-Seidel on A tau = rhs with |tau_i| <= cap; sets the slip flags."""
         a, cap = self._a, self._cap
-        tau = [cap if t > cap else -cap if t < -cap else t for t in tau_free]
+        tau = [cap if t > cap else -cap if t < -cap else t for t in start]
         tol = 1e-12 * cap
         for _ in range(_PGS_ITERATIONS):
             change = 0.0
@@ -280,9 +320,6 @@ class Drivetrain:
 
     def _read(self) -> None:
         body = self.body
-        v = body.velocity
-        rot = body.rotation_vector
-        c, s = rot.x, rot.y
-        self.vx = c * v.x + s * v.y
-        self.vy = c * v.y - s * v.x
+        vx, vy = body.velocity
+        self.vx, self.vy = rotate_field_to_robot(body.angle, vx, vy)
         self.omega = body.angular_velocity
