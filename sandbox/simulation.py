@@ -26,6 +26,7 @@ fixed and the order of every operation is fixed.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -237,20 +238,26 @@ class Simulation:
         return Trajectory(
             config=self.config,
             t=np.array(rows["t"], dtype=float),
-            pose=np.array(rows["pose"], dtype=float).reshape(n, 3),
-            twist=np.array(rows["twist"], dtype=float).reshape(n, 3),
-            wheel_speeds=np.array(rows["wheel_speeds"], dtype=float).reshape(n, 4),
-            powers=np.array(rows["powers"], dtype=float).reshape(n, 4),
-            wheel_forces=np.array(rows["wheel_forces"], dtype=float).reshape(n, 4),
-            slip=np.array(rows["slip"], dtype=bool).reshape(n, 4),
-            odometry=np.array(rows["odometry"], dtype=float).reshape(n, 3),
+            pose=_stack(rows["pose"], n, 3),
+            twist=_stack(rows["twist"], n, 3),
+            wheel_speeds=_stack(rows["wheel_speeds"], n, 4),
+            powers=_stack(rows["powers"], n, 4),
+            wheel_forces=_stack(rows["wheel_forces"], n, 4),
+            slip=_stack(rows["slip"], n, 4, dtype=bool),
+            odometry=_stack(rows["odometry"], n, 3),
             contacts=np.array(rows["contacts"], dtype=int).reshape(n),
             obstacle_poses=np.array(rows["obstacle_poses"], dtype=float).reshape(n, k, 3) if k else np.zeros((n, 0, 3)),
             points_robot=points_robot.reshape(n, p, 2),
             points_camera=points_camera,
             points_in_view=points_in_view,
-            wheel_angles=np.array(rows["wheel_angles"], dtype=float).reshape(n, 4),
+            wheel_angles=_stack(rows["wheel_angles"], n, 4),
         )
+
+
+def _stack(rows: list, n: int, width: int, dtype: type = float) -> np.ndarray:
+    """Rows of `width` numbers as an (n, width) array; np.fromiter over the flattened
+    rows is about twice as fast as np.array on a list of tuples."""
+    return np.fromiter(itertools.chain.from_iterable(rows), dtype=dtype, count=n * width).reshape(n, width)
 
 
 def simulate(config: ScenarioConfig) -> Trajectory:
