@@ -131,7 +131,7 @@ class Trajectory:
         Lengths in the length unit, headings (unwrapped) in the angle unit, speeds per
         second, wheel speeds in angle units per second, powers in [-1, 1], forces in N,
         slip and in-view flags as bool, contacts as int. Order: t, x, y, heading, vx, vy,
-        omega, w_lf, w_lb, w_rb, w_rf, `<point>_robot_x/_y` per point, then p_*, f_*,
+        omega, w_lf, w_lb, w_rb, w_rf, `<point>_robot_x/_y` per point, then power_*, force_*,
         slip_*, odo_x, odo_y, odo_heading, enc_* (encoder angles, angle units), contacts,
         `<point>_camera_x/_y/_in_view` (with a camera) and `<obstacle>_x/_y/_heading` per
         obstacle (named by its `name`, else obstacle<k>).
@@ -153,9 +153,9 @@ class Trajectory:
             cols[f"{name}_robot_x"] = length(self.points_robot[:, k, 0])
             cols[f"{name}_robot_y"] = length(self.points_robot[:, k, 1])
         for i, wheel in enumerate(WHEEL_NAMES):
-            cols[f"p_{wheel}"] = self.powers[:, i]
+            cols[f"power_{wheel}"] = self.powers[:, i]
         for i, wheel in enumerate(WHEEL_NAMES):
-            cols[f"f_{wheel}"] = self.wheel_forces[:, i]
+            cols[f"force_{wheel}"] = self.wheel_forces[:, i]
         for i, wheel in enumerate(WHEEL_NAMES):
             cols[f"slip_{wheel}"] = self.slip[:, i]
         cols["odo_x"] = length(self.odometry[:, 0])

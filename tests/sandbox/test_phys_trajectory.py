@@ -38,7 +38,7 @@ def test_csv_columns_in_order(tmp_path):
     trajectory.write_csv(tmp_path / "run.csv")
     header, rows = read_csv(tmp_path / "run.csv")
     assert header[:15] == HEAD + ["p_robot_x", "p_robot_y", "q_robot_x", "q_robot_y"]
-    for name in ("p_lf", "f_rf", "slip_lb", "odo_x", "odo_y", "odo_heading", "contacts", "p_camera_x",
+    for name in ("power_lf", "force_rf", "slip_lb", "odo_x", "odo_y", "odo_heading", "contacts", "p_camera_x",
                  "q_camera_in_view", "cube_x", "cube_heading"):
         assert name in header
     assert len(rows) == len(trajectory) and all(len(row) == len(header) for row in rows)
@@ -56,7 +56,7 @@ def test_csv_in_inches_and_degrees_reads_back_exactly(tmp_path):
     assert np.array_equal(table["w_rb"], trajectory.wheel_speeds[:, 2] / (math.pi / 180))
     assert np.array_equal(table["vy"], trajectory.twist[:, 1] / INCH)
     assert np.array_equal(table["q_robot_x"], trajectory.points_robot[:, 1, 0] / INCH)
-    assert np.array_equal(table["f_lf"], trajectory.wheel_forces[:, 0])
+    assert np.array_equal(table["force_lf"], trajectory.wheel_forces[:, 0])
     assert set(table["slip_lf"]) <= {0.0, 1.0}
     # The heading is unwrapped and in degrees: it starts at 30.
     assert table["heading"][0] == pytest.approx(30.0)
