@@ -75,6 +75,12 @@ class FrameLayout:
         """First pixel column of the HUD panel."""
         return self.height
 
+    def field_box(self, field: FieldConfig) -> tuple[int, int, int, int]:
+        """The floor inside the walls as whole pixels (x0, y0, x1, y1), x1 and y1 exclusive."""
+        half = field.half_size
+        (x0, y0), (x1, y1) = self.to_pixels(np.array([[-half, half], [half, -half]]))
+        return int(np.floor(x0)), int(np.floor(y0)), int(np.ceil(x1)) + 1, int(np.ceil(y1)) + 1
+
     def to_pixels(self, points_field: np.ndarray) -> np.ndarray:
         """Field-frame points (N, 2) in metres to pixel coordinates (N, 2), floats."""
         return apply_homogeneous(self.image_from_field, np.asarray(points_field, dtype=float).reshape(-1, 2))

@@ -81,6 +81,7 @@ class Renderer:
         self.trajectory = trajectory
         self.layers = resolve_layers(layers, config.render.layers)
         self.layout = FrameLayout.for_field(config.field, config.render.width if width is None else width)
+        self._field_box = self.layout.field_box(config.field)
         self.sizes = Sizes(self.layout.height)
         self.fps = float(config.render.fps)
         self._sampler = TrajectorySampler(trajectory)
@@ -294,9 +295,12 @@ class Renderer:
 
     def _draw_camera(self, img: np.ndarray, px: np.ndarray) -> None:
         sketch, sizes = self._sketch, self.sizes
-        wedge = px[sketch.camera_wedge]
-        draw.blend_poly(img, wedge, style.CAMERA, 0.16, filled=True)
-        draw.polyline(img, wedge, style.CAMERA, sizes.thin)
+        # The camera sees the floor, not the walls or the margin: clip the wedge to the field.
+        x0, y0, x1, y1 = self._field_box
+        floor = img[y0:y1, x0:x1]
+        wedge = px[sketch.camera_wedge] - np.array([x0 * ONE, y0 * ONE], dtype=px.dtype)
+        draw.blend_poly(floor, wedge, style.CAMERA, 0.16, filled=True)
+        draw.polyline(floor, wedge, style.CAMERA, sizes.thin)
         axes = px[sketch.camera_axes]
         self._axis_pair(img, axes, ("x_c", "y_c"), sizes.thin, small=True)
 

@@ -1,7 +1,8 @@
 """A single small, crisp still: drawn large, then scaled down (area averaging).
 
 `python -m sandbox.render.still` regenerates the README picture,
-``assets/readme_still.png``: the default scenario's final frame, 720 px wide.
+``assets/readme_still.png``: the default scenario at 2.6 s (mid-run, pushing the game
+element, so the force arrows and the moving frames show), 1280 px wide.
 """
 
 from __future__ import annotations
@@ -46,11 +47,12 @@ def main(argv: list[str] | None = None) -> int:
     from sandbox.render.bench import DEFAULT_SCENARIO, default_trajectory
 
     parser = argparse.ArgumentParser(prog="python -m sandbox.render.still",
-                                     description=f"Write the {DEFAULT_SCENARIO} scenario's final frame as a PNG.")
+                                     description=f"Write a frame of the {DEFAULT_SCENARIO} scenario as a PNG.")
     parser.add_argument("output", nargs="?", default=str(assets_dir() / "readme_still.png"))
-    parser.add_argument("--width", type=int, default=720)
+    parser.add_argument("--width", type=int, default=1280)
+    parser.add_argument("--time", type=float, default=2.6, help="seconds into the run (default 2.6)")
     args = parser.parse_args(argv)
-    out = write_still(default_trajectory(), args.output, width=args.width)
+    out = write_still(default_trajectory(), args.output, width=args.width, t=args.time)
     print(f"wrote {out} ({out.stat().st_size // 1024} KB)")
     return 0
 
