@@ -6,14 +6,18 @@
 >>> len(trajectory), round(float(trajectory.t[-1]), 6), sim.done
 (51, 1.0, True)
 
-Timing. Physics steps every dt = 1 / physics_hz, control ticks at k / control_hz. When
+Timing. Physics steps every dt = 1 / physics_hz, control ticks at k / control_hz. A robot
+fast enough to move more than 8 mm a step, or a `physics_hz` too low for the wheel model,
+gets each physics step split in equal substeps (`Simulation.substeps`,
+`sandbox.physics.robot.physics_substeps`); below, physics_hz means the split rate. When
 physics_hz is not a multiple of control_hz (the default 240 and 50), tick k fires after
 physics step j_k = round(k * physics_hz / control_hz), the step nearest its nominal time,
 and row k of the trajectory is the state there, stamped with the physics time
 j_k / physics_hz. The powers chosen at a tick hold until the next. With a `duration`
 the run ends after exactly round(duration * physics_hz) steps (zero power once the
 timeline is over), with a last row there if that is between ticks; without one it ends
-at the tick the timeline finishes.
+at the timeline's nominal end the same way, or, when the timeline has gotos (which can
+finish early), at the tick the last command finishes.
 
 What each row holds: see `sandbox.trajectory`. Wheel speeds are the wheels' own speeds,
 which the encoders integrate; odometry (`kinematics.odometry.MecanumOdometry`, "exp")
@@ -34,9 +38,9 @@ import numpy as np
 from kinematics import Pose
 from kinematics.odometry import MecanumOdometry
 from kinematics.transforms import field_to_camera, field_to_robot
-from sandbox.config import ScenarioConfig
+from sandbox.config import GotoCommand, ScenarioConfig
 from sandbox.control import Controller
-from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain
+from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain, physics_substeps
 from sandbox.physics.world import build_world
 from sandbox.trajectory import Trajectory
 
@@ -60,12 +64,16 @@ class Simulation:
 
     def __init__(self, config: ScenarioConfig, *, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
         self.config = config
-        self.physics_hz = _rate(config.sim.physics_hz, f"{config.source}: sim.physics_hz")
+        requested_hz = _rate(config.sim.physics_hz, f"{config.source}: sim.physics_hz")
         self.control_hz = _rate(config.sim.control_hz, f"{config.source}: sim.control_hz")
-        if self.control_hz > self.physics_hz:
+        if self.control_hz > requested_hz:
             raise ValueError(
-                f"{config.source}: sim.control_hz ({self.control_hz:g}) must not exceed sim.physics_hz ({self.physics_hz:g})"
+                f"{config.source}: sim.control_hz ({self.control_hz:g}) must not exceed sim.physics_hz ({requested_hz:g})"
             )
+        self.substeps = physics_substeps(config.robot, requested_hz, wheel_inertia)
+        self.physics_hz = requested_hz * self.substeps
+        """The rate pymunk and the wheel model step at: `sim.physics_hz`, split `substeps` times
+        when the robot is fast enough (or the rate low enough) to need it."""
         if config.duration is not None and not (
             isinstance(config.duration, (int, float)) and math.isfinite(config.duration) and config.duration >= 0
         ):
@@ -78,7 +86,13 @@ class Simulation:
         self._points_field = np.array([(p.x, p.y) for p in config.points], dtype=float).reshape(-1, 2)
         camera = config.robot.camera
         self._camera_mount = None if camera is None else Pose(camera.x, camera.y, camera.heading)
-        self._end_steps = None if config.duration is None else int(round(config.duration * self.physics_hz))
+        # Without a duration, a timeline of fixed-length commands still ends at its nominal
+        # time (commands switch on control ticks, but the run is not cut short by them);
+        # a goto can finish early, so with gotos the run ends when the timeline does.
+        end = config.duration
+        if end is None and not any(isinstance(c, GotoCommand) for c in config.commands):
+            end = config.timeline_end
+        self._end_steps = None if end is None else int(math.floor(end * self.physics_hz + 0.5))
         self._steps = 0
         self._tick = 0
         self._slip_since_row = [False, False, False, False]

@@ -66,6 +66,13 @@ DEFAULT_WHEEL_INERTIA = 1.0e-3
 CHASSIS_FRICTION = 0.3
 """Coulomb friction between the chassis bumpers and walls or game elements."""
 
+MAX_STEP_TRAVEL = 0.008
+"""m: the most a chassis point may move in one pymunk step at the robot's top speed.
+
+pymunk (like Chipmunk) finds a contact only after bodies overlap, so a robot can sink
+into a wall by up to one step of travel before the contact pushes it out. Keeping a
+step's travel under 8 mm keeps wall hits within the 1 cm the design allows."""
+
 _PGS_ITERATIONS = 30
 _ACTIVE_SET_PASSES = 8
 
@@ -74,6 +81,28 @@ def _positive(value: float, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
         raise ValueError(f"robot {what} must be a positive number, got {value!r}")
     return float(value)
+
+
+def physics_substeps(robot: RobotConfig, physics_hz: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA) -> int:
+    """How many pymunk steps each of the scenario's physics steps needs, at least 1.
+
+    Two things bound the step: contact accuracy (a chassis point at the robot's top speed,
+    driving or spinning, moves at most `MAX_STEP_TRAVEL` a step) and the explicit wheel
+    update's stability (the motor's back-EMF damping tau_stall / w_free times dt must
+    stay below the wheel inertia J). A fast robot or a low `physics_hz` gets its steps
+    split; the default robot at 240 Hz needs no split (6.5 mm a step).
+
+    >>> from sandbox.config import RobotConfig
+    >>> physics_substeps(RobotConfig(), 240.0), physics_substeps(RobotConfig(), 60.0)
+    (1, 4)
+    """
+    top_speed = robot.wheel_radius * robot.motor.free_speed
+    lever_arm = robot.half_track + robot.half_wheelbase
+    corner_speed = math.hypot(robot.length / 2.0, robot.width / 2.0) * top_speed / lever_arm
+    by_travel = math.ceil(max(top_speed, corner_speed) / physics_hz / MAX_STEP_TRAVEL)
+    damping = robot.motor.stall_torque / robot.motor.free_speed
+    by_stability = math.ceil(damping / (wheel_inertia * physics_hz))
+    return max(1, by_travel, by_stability)
 
 
 class Drivetrain:
