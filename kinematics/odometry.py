@@ -48,12 +48,15 @@ def euler_step(pose: Pose, displacement: Twist) -> Pose:
         raise ValueError(f"pose must be a Pose, got {type(pose).__name__}")
     if not isinstance(displacement, Twist):
         raise ValueError(f"displacement must be a Twist, got {type(displacement).__name__}")
-    c, s = cos_sin(pose.theta)
-    return Pose(
-        pose.x + c * displacement.vx - s * displacement.vy,
-        pose.y + s * displacement.vx + c * displacement.vy,
-        pose.theta + displacement.omega,
-    )
+    return Pose(*_euler_coordinates(pose.x, pose.y, pose.theta, displacement.vx, displacement.vy, displacement.omega))
+
+
+def _euler_coordinates(
+    x: float, y: float, theta: float, dx: float, dy: float, dtheta: float
+) -> tuple[float, float, float]:
+    """:func:`euler_step` on plain floats, as `exp_coordinates` is `Pose.exp`."""
+    c, s = cos_sin(theta)
+    return x + c * dx - s * dy, y + s * dx + c * dy, theta + dtheta
 
 
 class MecanumOdometry:
@@ -156,16 +159,11 @@ class MecanumOdometry:
         deltas = np.diff(angles, axis=0, prepend=self._wheel_angles[np.newaxis, :])
         displacements = (deltas @ self._kinematics.forward_matrix.T).tolist()
         x, y, theta = self._pose.x, self._pose.y, self._pose.theta
+        step = exp_coordinates if self._method == "exp" else _euler_coordinates
         poses = []
-        if self._method == "exp":
-            for dx, dy, dtheta in displacements:
-                x, y, theta = exp_coordinates(x, y, theta, dx, dy, dtheta)
-                poses.append((x, y, theta))
-        else:
-            for dx, dy, dtheta in displacements:
-                c, s = cos_sin(theta)
-                x, y, theta = x + c * dx - s * dy, y + s * dx + c * dy, theta + dtheta
-                poses.append((x, y, theta))
+        for dx, dy, dtheta in displacements:
+            x, y, theta = step(x, y, theta, dx, dy, dtheta)
+            poses.append((x, y, theta))
         self._pose = Pose(x, y, theta)
         self._wheel_angles = angles[-1].copy()
         return np.array(poses)

@@ -67,6 +67,18 @@ def corners_x_y(pose, robot):
     return [(x + c * px - s * py, y + s * px + c * py) for px, py in local]
 
 
+def deepest_into_walls(sim, robot, field):
+    """Run `sim` to the end, one control tick at a time; the deepest any chassis corner got
+    past the wall planes (m; negative if it never reached them)."""
+    deepest = -math.inf
+    while not sim.done:
+        sim.step()
+        pose = sim.pose
+        for x, y in corners_x_y((pose.x, pose.y, pose.theta), robot):
+            deepest = max(deepest, abs(x) - field.half_size, abs(y) - field.half_size)
+    return deepest
+
+
 @pytest.mark.parametrize(
     "start, command",
     [
@@ -80,13 +92,7 @@ def test_full_speed_into_a_wall_never_passes_it(start, command):
     robot = RobotConfig(start=start)
     field = FieldConfig()
     sim = Simulation(ScenarioConfig(field=field, robot=robot, sim=EVERY_STEP, commands=(command,)))
-    deepest = -math.inf
-    while not sim.done:
-        sim.step()
-        pose = sim.pose
-        for x, y in corners_x_y((pose.x, pose.y, pose.theta), robot):
-            deepest = max(deepest, abs(x) - field.half_size, abs(y) - field.half_size)
-    assert -0.002 < deepest <= 0.01  # it reached the wall, and went at most 1 cm in
+    assert -0.002 < deepest_into_walls(sim, robot, field) <= 0.01  # it reached the wall, and went at most 1 cm in
     assert sim.trajectory().contacts[-1] > 0
 
 
@@ -185,13 +191,7 @@ def test_a_fast_robot_is_substepped_and_still_stops_at_the_wall(start):
     # Each step's travel at top speed (a spinning corner is slower here), r * w_free / physics_hz,
     # must stay under 8 mm.
     assert sim.substeps == math.ceil(top_speed(robot) / 240.0 / 0.008) == 4
-    deepest = -math.inf
-    while not sim.done:
-        sim.step()
-        pose = sim.pose
-        for x, y in corners_x_y((pose.x, pose.y, pose.theta), robot):
-            deepest = max(deepest, abs(x) - field.half_size, abs(y) - field.half_size)
-    assert -0.002 < deepest <= 0.01
+    assert -0.002 < deepest_into_walls(sim, robot, field) <= 0.01
 
 
 def test_a_low_physics_rate_is_substepped_and_keeps_the_free_speed():
