@@ -227,8 +227,8 @@ class SimConfig:
 
 @dataclass(frozen=True, slots=True)
 class RenderConfig:
-    """What to draw and export. The field is a square `height` = round(width * 9 / 16) px
-    tall; the rest of the width is the HUD panel."""
+    """What to draw and export. The field is a square `height` px tall (9/16 of the width,
+    rounded to an even number); the rest of the width is the HUD panel."""
 
     width: int = 1280
     fps: float = 30.0
@@ -238,7 +238,10 @@ class RenderConfig:
 
     @property
     def height(self) -> int:
-        return int(round(self.width * 9 / 16))
+        """Image height in pixels: width * 9 / 16 rounded (half up) to an even number, because
+        H.264 yuv420p halves the chroma both ways and so needs even sizes. The renderer's
+        `sandbox.render.layout.image_height` is this."""
+        return 2 * int(math.floor(self.width * 9 / 32 + 0.5))
 
 
 @dataclass(frozen=True, slots=True)

@@ -64,14 +64,15 @@ def _rate(fps: float) -> str:
 def x264_args(width: int, height: int, fps: float, output: Path, *, preset: str | None = None) -> list[str]:
     """ffmpeg arguments reading raw BGR frames on stdin and writing H.264 yuv420p MP4.
 
-    yuv420p halves the chroma resolution, so odd sizes are padded by one pixel.
+    yuv420p halves the chroma resolution both ways, so both sizes must be even (the
+    renderer's always are); an odd size is a ValueError rather than a silently padded video.
     """
+    if width % 2 or height % 2:
+        raise ValueError(f"H.264 yuv420p needs an even frame size, got {width}x{height}")
     args = ["-hide_banner", "-loglevel", "error", "-nostdin", "-y",
             "-f", "rawvideo", "-pix_fmt", "bgr24", "-s", f"{width}x{height}", "-r", _rate(fps), "-i", "-",
             "-an", "-c:v", "libx264", "-preset", preset or X264_PRESET, "-crf", str(X264_CRF), "-pix_fmt", "yuv420p",
             "-movflags", "+faststart"]
-    if width % 2 or height % 2:
-        args += ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"]
     return args + ["-f", "mp4", str(output)]
 
 
@@ -222,7 +223,8 @@ def export_video(
         "auto" uses H.264 (yuv420p, +faststart) through imageio-ffmpeg's ffmpeg and falls
         back to OpenCV's mp4v, with a warning, when that binary is missing.
     width : int, optional
-        Frame width in pixels instead of `[render] width`.
+        Frame width in pixels instead of `[render] width`; even (the height follows, also
+        even, so the video's size is exactly the PNG snapshots' size).
 
     Returns
     -------

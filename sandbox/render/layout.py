@@ -1,6 +1,7 @@
 """Where things land in the image: the one `image_from_field` transform and pixel helpers.
 
-The image is `width` x `height` pixels with height = round(width * 9 / 16). The field
+The image is `width` x `height` pixels, `width` even and `height` = 9/16 of it rounded to an
+even number (`sandbox.config.RenderConfig.height`; H.264 yuv420p needs even sizes). The field
 square (`height` x `height`) sits on the left; the HUD panel fills the rest. Field
 coordinates (metres, field frame, +y up) reach pixels only through `image_from_field`,
 a homogeneous transform built with the kinematics module: a uniform scale, the y axis
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinematics.transforms import apply_homogeneous, homogeneous
-from sandbox.config import FieldConfig
+from sandbox.config import FieldConfig, RenderConfig
 
 SHIFT = 4
 """Fractional bits of the fixed-point pixel coordinates handed to OpenCV (1/16 px)."""
@@ -24,8 +25,26 @@ ONE = 1 << SHIFT
 
 
 def image_height(width: int) -> int:
-    """Image height in pixels for an image `width` pixels wide (16:9)."""
-    return int(round(width * 9 / 16))
+    """Image height in pixels for an image `width` pixels wide: about 16:9, always even.
+
+    The rule lives in one place, `RenderConfig.height`, so the scenario's numbers and the
+    renderer's can't drift apart.
+    """
+    return RenderConfig(width=int(width)).height
+
+
+def check_width(width: int) -> int:
+    """`width` as an int if it is a usable image width (even, at least 160 px), else ValueError."""
+    if isinstance(width, bool) or int(width) != width:
+        raise ValueError(f"width must be a whole number of pixels, got {width!r}")
+    width = int(width)
+    if width < 160:
+        raise ValueError(f"render width must be at least 160 px, got {width}")
+    if width % 2:
+        # yuv420p video halves the chroma both ways; an odd size would be padded in the MP4
+        # while the PNGs kept it, and the two would no longer match pixel for pixel.
+        raise ValueError(f"width must be an even number of pixels, got {width}")
+    return width
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -57,11 +76,9 @@ class FrameLayout:
         field : FieldConfig
             The field (size and wall thickness in metres).
         width : int
-            Image width in pixels; at least 160.
+            Image width in pixels; even and at least 160.
         """
-        width = int(width)
-        if width < 160:
-            raise ValueError(f"render width must be at least 160 px, got {width}")
+        width = check_width(width)
         height = image_height(width)
         walls = field.wall_thickness if field.walls else 0.0
         span = field.size + 2.0 * walls + 0.04 * field.size

@@ -73,7 +73,8 @@ class Renderer:
         Layer names to draw (see `sandbox.config.LAYERS`); default the scenario's
         `[render] layers`.
     width : int, optional
-        Image width in pixels; default `[render] width`. The height is round(width * 9 / 16).
+        Image width in pixels, even; default `[render] width`. The height is 9/16 of it
+        rounded to an even number (`sandbox.config.RenderConfig.height`).
     """
 
     def __init__(self, trajectory: Trajectory, *, layers: Iterable[str] | None = None, width: int | None = None):

@@ -15,6 +15,7 @@ from pathlib import Path
 import cv2
 
 from sandbox.render.export import write_png
+from sandbox.render.layout import check_width, image_height
 from sandbox.render.renderer import Renderer
 from sandbox.trajectory import Trajectory
 
@@ -28,17 +29,18 @@ def write_still(
     supersample: int = 2,
     layers: Iterable[str] | None = None,
 ) -> Path:
-    """Write the frame at `t` seconds (default: the end) as a PNG `width` px wide.
+    """Write the frame at `t` seconds (default: the end) as a PNG `width` px wide (even).
 
     The frame is drawn `supersample` times larger and averaged down, which keeps thin
     lines and small text smoother than drawing at the small size directly.
     """
     if supersample < 1:
         raise ValueError(f"supersample must be at least 1, got {supersample}")
-    renderer = Renderer(trajectory, layers=layers, width=int(width) * int(supersample))
+    width = check_width(width)
+    renderer = Renderer(trajectory, layers=layers, width=width * int(supersample))
     frame = renderer.frame_at(renderer.end_time if t is None else float(t))
-    height = int(round(frame.shape[0] / supersample))
-    small = cv2.resize(frame, (int(width), height), interpolation=cv2.INTER_AREA)
+    # The still has the size a video frame `width` px wide has, not the big frame's size / n.
+    small = cv2.resize(frame, (width, image_height(width)), interpolation=cv2.INTER_AREA)
     return write_png(path, small)
 
 

@@ -61,10 +61,30 @@ def test_video_frames_show_the_rendered_state(tmp_path):
     assert err[3] < 4.0 and err[3] == min(err) and err[0] > err[3] + 1.0, err
 
 
-def test_odd_height_is_padded_for_yuv420p(tmp_path):
+def test_video_and_snapshots_have_the_same_even_size(tmp_path):
+    # 642 * 9 / 16 = 361.125 would be odd; the height is rounded to an even 362 instead, so
+    # the MP4 needs no padding and matches the PNGs pixel for pixel in size.
     traj = make_trajectory(duration=0.3)
-    out = export_video(traj, tmp_path / "odd.mp4", width=642)  # 642 x 361
+    out = export_video(traj, tmp_path / "run.mp4", width=642)
+    png = cv2.imread(str(write_snapshots(traj, tmp_path / "shots", width=642)[-1]))
+    assert png.shape == (362, 642, 3)
     assert decoded_frames(out) == (4, 642, 362)
+    assert "642x362" in probe(out)
+
+
+@pytest.mark.parametrize("width", [721, 1001])
+def test_odd_width_is_refused_before_anything_is_written(tmp_path, width):
+    traj = make_trajectory(duration=0.3)
+    with pytest.raises(ValueError, match=f"width must be an even number of pixels, got {width}"):
+        export_video(traj, tmp_path / "run.mp4", width=width)
+    with pytest.raises(ValueError, match="even number of pixels"):
+        write_snapshots(traj, tmp_path, width=width)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_x264_arguments_refuse_an_odd_size(tmp_path):
+    with pytest.raises(ValueError, match="even frame size, got 640x361"):
+        export_module.x264_args(640, 361, 30.0, tmp_path / "x.mp4")
 
 
 def test_mp4v_fallback_warns_and_plays_in_opencv(tmp_path):
@@ -190,3 +210,14 @@ def test_still_is_the_final_frame_scaled_down(tmp_path):
     big = Renderer(traj, width=640).frame_at(1.0)
     expected = cv2.resize(big, (320, 180), interpolation=cv2.INTER_AREA)
     np.testing.assert_array_equal(still, expected)
+
+
+def test_still_has_the_video_frame_size_whatever_the_supersampling(tmp_path):
+    from sandbox.render.still import write_still
+
+    traj = make_trajectory(duration=0.3)
+    # 3 x 642 = 1926 px draws 1084 rows, and 1084 / 3 is not 362; the still is 642 x 362 anyway.
+    out = write_still(traj, tmp_path / "still.png", width=642, supersample=3)
+    assert cv2.imread(str(out)).shape == (362, 642, 3)
+    with pytest.raises(ValueError, match="even number of pixels, got 321"):
+        write_still(traj, tmp_path / "odd.png", width=321)

@@ -11,9 +11,10 @@ import pytest
 from test_render_support import lecture_config, make_trajectory, still_trajectory
 
 from kinematics import Pose
-from sandbox.config import INCH, LAYERS, CameraConfig
+from sandbox.config import INCH, LAYERS, CameraConfig, RenderConfig
 from sandbox.render import Renderer
 from sandbox.render import style
+from sandbox.render.layout import image_height
 from sandbox.render.renderer import frame_count
 from sandbox.render.sampling import TrajectorySampler
 
@@ -126,10 +127,22 @@ def test_unknown_layer_is_a_clear_error():
         Renderer(make_trajectory(), layers=["robot", "robots"])
 
 
-def test_width_sets_a_16_by_9_frame():
+def test_width_sets_a_16_by_9_frame_with_an_even_height():
     r = Renderer(make_trajectory(), width=1280)
     assert r.frame_at(0.0).shape == (720, 1280, 3)
-    assert Renderer(make_trajectory(), width=642).frame_at(0.0).shape == (361, 642, 3)
+    # 642 * 9 / 16 = 361.1 and 720 * 9 / 16 = 405: both go to the even neighbour, as the config says.
+    assert Renderer(make_trajectory(), width=642).frame_at(0.0).shape == (362, 642, 3)
+    assert Renderer(make_trajectory(), width=720).shape == (406, 720, 3)
+    for width in (160, 642, 720, 1000, 1280, 1920):
+        assert RenderConfig(width=width).height == image_height(width)
+        assert image_height(width) % 2 == 0 and abs(image_height(width) - width * 9 / 16) <= 1
+
+
+def test_odd_width_is_a_clear_error():
+    with pytest.raises(ValueError, match="width must be an even number of pixels, got 721"):
+        Renderer(make_trajectory(), width=721)
+    with pytest.raises(ValueError, match="at least 160 px, got 158"):
+        Renderer(make_trajectory(), width=158)
 
 
 def test_frame_times_follow_simulated_time():
