@@ -202,8 +202,30 @@ _SYNONYMS = {"theta": "heading", "angle": "heading", "mu": "friction", "powers":
 """Words people reach for that difflib would not match to the key they mean."""
 
 
-def _suggest(key: str, allowed: Iterable[str]) -> str:
+def _homes(key: str, here: str) -> list[str]:
+    """The tables other than `here` (a key path without indices) where `key` is valid,
+    tables nested in `here` first; empty when it is valid nowhere else."""
+    homes = [home for home, keys in _KEY_HOMES.items() if key in keys and home != here]
+    nested = [home for home in homes if here and home.startswith(here + ".")]
+    return nested or homes
+
+
+def _home_label(home: str) -> str:
+    """Where a table's keys go, as a person writes it: "at the top level", "in [[commands]]"."""
+    if not home:
+        return "at the top level"
+    return f"in [[{home}]]" if home in _ARRAY_TABLES else f"in [{home}]"
+
+
+def _suggest(key: str, allowed: Iterable[str], here: str | None = None) -> str:
     allowed = sorted(set(allowed))
+    # Only for the named tables: inline ones (a goto's { x, y }, a tolerance) take few keys.
+    homes = _homes(key, here) if here in _KEY_HOMES else []
+    if homes:
+        # A right key in the wrong table: say where it goes rather than guess a near spelling.
+        labels = [_home_label(h) for h in homes]
+        where = labels[0] if len(labels) == 1 else ", ".join(labels[:-1]) + " or " + labels[-1]
+        return f"unknown key; '{key}' belongs {where}"
     if _SYNONYMS.get(key) in allowed:
         return f"unknown key; did you mean '{_SYNONYMS[key]}'?"
     close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
@@ -247,7 +269,8 @@ class _Ctx:
         allowed = tuple(allowed)
         for key, value in table.items():
             if key not in allowed:
-                self.error(_join(path, key), f"{_suggest(str(key), allowed)} (got {show(value)})")
+                here = re.sub(r"\[\d+\]", "", path)
+                self.error(_join(path, key), f"{_suggest(str(key), allowed, here)} (got {show(value)})")
 
     def table(self, parent: Mapping[str, Any], path: str, key: str) -> dict[str, Any] | None:
         """parent[key] as a table, {} when absent, None (after an error) when not a table."""
@@ -265,7 +288,7 @@ class _Ctx:
         if value is _MISSING:
             return []
         if isinstance(value, Mapping) or not isinstance(value, (list, tuple)):
-            self.error(_join(path, key), f"must be an array of tables, [[{key}]] (got {show(value)})")
+            self.error(_join(path, key), f"must be an array of tables, [[{_join(path, key)}]] (got {show(value)})")
             return []
         out = []
         for i, item in enumerate(value):
@@ -476,6 +499,28 @@ _ACTIONS = ("power", "drive", "goto", "wait")
 _MODIFIERS = {"power": ("duration",), "drive": ("duration", "frame"), "goto": ("timeout", "tolerance"), "wait": ()}
 _POSE_KEYS = ("x", "y", "heading", "vx", "vy", "omega")
 _ODOMETRY_KEYS = ("odo_x", "odo_y", "odo_heading")
+_START_KEYS = ("x", "y", "heading")
+_CAMERA_KEYS = ("x", "y", "heading", "fov", "range")
+_RENDER_KEYS = ("width", "fps", "layers", "snapshots", "gif")
+
+_KEY_HOMES: dict[str, tuple[str, ...]] = {
+    "": _TOP_KEYS,
+    "units": ("length", "angle"),
+    "sim": ("physics_hz", "control_hz"),
+    "field": ("size", "walls", "obstacles"),
+    "field.obstacles": _OBSTACLE_KEYS,
+    "robot": _ROBOT_KEYS,
+    "robot.motor": _MOTOR_KEYS,
+    "robot.camera": _CAMERA_KEYS,
+    "robot.start": _START_KEYS,
+    "points": ("name", "x", "y"),
+    "commands": _ACTIONS + tuple(sorted({m for mods in _MODIFIERS.values() for m in mods})),
+    "render": _RENDER_KEYS,
+    "expect": ("at", "tolerance") + _POSE_KEYS + _ODOMETRY_KEYS,
+}
+"""Each table (key path without indices) and its fixed keys: where a misplaced key belongs."""
+
+_ARRAY_TABLES = frozenset({"field.obstacles", "points", "commands", "expect"})
 
 
 def expectation_keys(points: Iterable[str] = (), obstacles: Iterable[str] = ()) -> tuple[str, ...]:
@@ -514,6 +559,10 @@ class _Loader:
         self.data = data
         self.default_name = default_name
         self.units = Units()
+        # What [field] read cleanly, for the checks that need it even when the rest did not.
+        self.field_size: float | None = FieldConfig().size
+        self.good_obstacles: list[tuple[str, Obstacle]] = []
+        self.obstacle_names: list[str] = []
 
     # unit helpers that pass None through (a failed read)
     def L(self, v):  # noqa: N802 - reads like the maths: L(length)
@@ -549,16 +598,27 @@ class _Loader:
         if commands is not None and not commands and "duration" not in data:
             ctx.error("commands", "nothing to run: add at least one [[commands]] entry or a duration")
         end_time = duration if duration is not None else timeline_end
+        # The run's length is known only when what sets it read cleanly.
+        end_known = ("duration" in data and duration is not None) or ("duration" not in data and commands is not None)
+        if duration is not None and sim is not None and duration * sim.physics_hz < 1 - 1e-9:
+            ctx.error(
+                "duration",
+                f"must be at least one physics step, 1/physics_hz = {1 / sim.physics_hz:.3g} s (got {show(data['duration'])})",
+            )
+        if render is not None and end_known:
+            self.check_snapshots(render, end_time)
 
-        if field is not None and robot is not None:
-            self.check_start(field, robot)
+        # The geometry checks run on whatever read cleanly, so one bad obstacle does not
+        # hide another's overlap with the robot.
+        if self.field_size is not None and robot is not None:
+            self.check_start(self.field_size / 2, robot)
             if commands is not None:
-                self.check_gotos(field, commands)
-        if robot is not None and field is not None:
-            self.check_start_clear(field, robot)
-        if field is not None and points is not None:
-            self.check_name_clashes(field, points)
-        expect = self.read_expect(points or (), field, end_time)
+                self.check_gotos(self.field_size / 2, commands)
+        if robot is not None:
+            self.check_start_clear(self.good_obstacles, robot)
+        if points is not None:
+            self.check_name_clashes(self.good_obstacles, points)
+        expect = self.read_expect(points or (), self.obstacle_names, end_time)
 
         if ctx.problems:
             return None
@@ -613,15 +673,20 @@ class _Loader:
         ctx = self.ctx
         t = ctx.table(self.data, "", "field")
         if t is None:
+            self.field_size = None
             return None
         ctx.keys(t, "field", ("size", "walls", "obstacles"))
         d = FieldConfig()
         size = self.L(ctx.number(t, "field", "size", self.units.length_from_si(d.size), gt=0))
+        self.field_size = size
         walls = ctx.boolean(t, "field", "walls", d.walls)
-        obstacles = []
         ok = size is not None and walls is not None
         seen_names: dict[str, str] = {}
         for p, ob in ctx.tables(t, "field", "obstacles"):
+            raw_name = ob.get("name")
+            if isinstance(raw_name, str) and re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", raw_name):
+                # Known even when the obstacle has another error, so [[expect]] keys naming it still read.
+                self.obstacle_names.append(raw_name)
             o = self.read_obstacle(p, ob)
             if o is None:
                 ok = False
@@ -632,10 +697,12 @@ class _Loader:
                 seen_names[o.name] = p
             if size is not None:
                 self.check_inside(p, o, size / 2)
-            obstacles.append(o)
+            self.good_obstacles.append((p, o))
+        if "obstacles" in t and not isinstance(t["obstacles"], (list, tuple)):
+            ok = False
         if not ok:
             return None
-        return FieldConfig(size=size, walls=walls, obstacles=tuple(obstacles))
+        return FieldConfig(size=size, walls=walls, obstacles=tuple(o for _, o in self.good_obstacles))
 
     def read_obstacle(self, p: str, t: dict[str, Any]) -> Obstacle | None:
         ctx = self.ctx
@@ -772,8 +839,11 @@ class _Loader:
         preset_name = ctx.string(t, p, "preset", None)
         if preset_name is not None:
             base = self.preset("motor", preset_name, "robot.motor.preset") or base
+        # Numbers given without a preset make a motor of the file's own: naming it after
+        # the default preset would blame that motor in messages about this one.
+        own = preset_name is None and any(k in t for k in _MOTOR_KEYS if k not in ("preset", "name"))
         vals = {
-            "name": ctx.string(t, p, "name", preset_name or base.name),
+            "name": ctx.string(t, p, "name", preset_name or ("custom" if own else base.name)),
             "free_speed_rpm": ctx.number(t, p, "free_speed_rpm", base.free_speed_rpm, gt=0),
             "stall_torque": ctx.number(t, p, "stall_torque", base.stall_torque, gt=0),
             "stall_current": ctx.number(t, p, "stall_current", base.stall_current, gt=0),
@@ -798,7 +868,7 @@ class _Loader:
         if t is None:
             return _BAD
         p = "robot.camera"
-        ctx.keys(t, p, ("x", "y", "heading", "fov", "range"))
+        ctx.keys(t, p, _CAMERA_KEYS)
         d = base or CameraConfig()
         u = self.units
         x = self.L(ctx.number(t, p, "x", u.length_from_si(d.x)))
@@ -815,7 +885,7 @@ class _Loader:
         t = ctx.table(robot, "robot", "start")
         if t is None:
             return None
-        ctx.keys(t, "robot.start", ("x", "y", "heading"))
+        ctx.keys(t, "robot.start", _START_KEYS)
         x = self.L(ctx.number(t, "robot.start", "x", 0.0))
         y = self.L(ctx.number(t, "robot.start", "y", 0.0))
         heading = self.A(ctx.number(t, "robot.start", "heading", 0.0))
@@ -830,10 +900,9 @@ class _Loader:
             f"heading = {_fmt(round(u.angle_from_si(start.theta), 4))} }}"
         )
 
-    def check_start(self, field: FieldConfig, robot: RobotConfig) -> None:
+    def check_start(self, half: float, robot: RobotConfig) -> None:
         start = robot.start
         corners = _rect_corners(start.x, start.y, start.theta, robot.length, robot.width)
-        half = field.half_size
         if max(max(abs(cx), abs(cy)) for cx, cy in corners) > half + 1e-9:
             self.ctx.error(
                 "robot.start",
@@ -841,34 +910,34 @@ class _Loader:
                 f"heading, reaches outside the field (walls at ±{self.show_len(half)}) (got {self._start_got(start)})",
             )
 
-    def check_start_clear(self, field: FieldConfig, robot: RobotConfig) -> None:
+    def check_start_clear(self, obstacles: Sequence[tuple[str, Obstacle]], robot: RobotConfig) -> None:
+        """The start footprint against each obstacle that read cleanly (key path, obstacle)."""
         start = robot.start
         corners = _rect_corners(start.x, start.y, start.theta, robot.length, robot.width)
-        for i, ob in enumerate(field.obstacles):
+        for path, ob in obstacles:
             kind, geom = _obstacle_outline(ob)
             hit = _poly_circle_overlap(corners, *geom) if kind == "circle" else _polys_overlap(corners, geom)
             if hit:
-                label = f'"{ob.name}"' if ob.name else f"field.obstacles[{i}]"
+                label = f'"{ob.name}"' if ob.name else path
                 self.ctx.error(
                     "robot.start",
                     f"the robot's footprint overlaps obstacle {label} at the start (got {self._start_got(start)})",
                 )
 
-    def check_name_clashes(self, field: FieldConfig, points) -> None:
+    def check_name_clashes(self, obstacles: Sequence[tuple[str, Obstacle]], points) -> None:
         """An obstacle's <name>_x must not mean something else already (odo_x, p_robot_x)."""
         taken = set(expectation_keys([p.name for p in points]))
-        for i, ob in enumerate(field.obstacles):
+        for path, ob in obstacles:
             if not ob.name:
                 continue
             clash = sorted(taken & {f"{ob.name}_x", f"{ob.name}_y", f"{ob.name}_heading"})
             if clash:
                 self.ctx.error(
-                    f"field.obstacles[{i}].name",
+                    _join(path, "name"),
                     f'would make "{clash[0]}" ambiguous in [[expect]] and the CSV; pick another name (got {show(ob.name)})',
                 )
 
-    def check_gotos(self, field: FieldConfig, commands) -> None:
-        half = field.half_size
+    def check_gotos(self, half: float, commands) -> None:
         for i, c in enumerate(commands):
             if isinstance(c, GotoCommand) and max(abs(c.x), abs(c.y)) > half:
                 u = self.units
@@ -938,7 +1007,11 @@ class _Loader:
             return None
         action = actions[0]
         mods = _MODIFIERS[action]
-        ctx.keys(t, p, (action,) + mods)
+        for m in all_mods:
+            if m in t and m not in mods:
+                takes = f"it takes {', '.join(mods)}" if mods else "it takes only the number of seconds"
+                ctx.error(_join(p, m), f"does not apply to a {action} command ({takes}) (got {show(t[m])})")
+        ctx.keys(t, p, (action,) + tuple(all_mods))
         value = t[action]
         ap = _join(p, action)
 
@@ -1027,11 +1100,16 @@ class _Loader:
         t = ctx.table(self.data, "", "render")
         if t is None:
             return None
-        ctx.keys(t, "render", ("width", "fps", "layers", "snapshots", "gif"))
+        ctx.keys(t, "render", _RENDER_KEYS)
         d = RenderConfig()
         width = ctx.number(t, "render", "width", d.width, integer=True)
-        if width is not None and not 160 <= width <= 7680:
-            ctx.error("render.width", f"must be within [160, 7680] px (got {width})")
+        # H.264 in yuv420p halves the colour planes, so the MP4 needs even sides; an odd
+        # width would be padded there and not in the PNGs.
+        if width is not None and (width < 160 or width % 2):
+            ctx.error("render.width", f"must be an even number of pixels >= 160 (got {width})")
+            width = None
+        elif width is not None and width > 7680:
+            ctx.error("render.width", f"must be at most 7680 pixels (got {width})")
             width = None
         fps = ctx.number(t, "render", "fps", d.fps, gt=0, le=240)
         gif = ctx.boolean(t, "render", "gif", d.gif)
@@ -1065,12 +1143,19 @@ class _Loader:
                 out.append(s)
         return tuple(out) if out is not None else None
 
+    def check_snapshots(self, render: RenderConfig, end_time: float) -> None:
+        """Snapshot times must fall in the run, 0 to `end_time` s (the longest it can last)."""
+        for i, when in enumerate(render.snapshots):
+            if when != "end" and when > end_time + 1e-9:
+                self.ctx.error(
+                    _join("render.snapshots", i), f"must be within the run, 0 to {_fmt(end_time)} s (got {_fmt(when)})"
+                )
+
     # -- [[expect]]
 
-    def read_expect(self, points, field: FieldConfig | None, end_time: float):
+    def read_expect(self, points, obstacle_names: Sequence[str], end_time: float):
         ctx = self.ctx
-        obstacles = [o.name for o in field.obstacles if o.name] if field is not None else []
-        keys = expectation_keys([p.name for p in points], obstacles)
+        keys = expectation_keys([p.name for p in points], dict.fromkeys(obstacle_names))
         u = self.units
         d = Expectation()
         out = []

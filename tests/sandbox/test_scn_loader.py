@@ -470,3 +470,191 @@ def test_bundled_scenarios_all_validate():
     for name in bundled:
         cfg = load_scenario(name)
         assert cfg.name == name
+
+
+# ----------------------------------------------------------------------------- misplaced keys, run length, render
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        pytest.param(
+            "[robot]\nduration = 2" + CMD,
+            ["demo.toml: robot.duration: unknown key; 'duration' belongs at the top level or in [[commands]] (got 2)"],
+            id="duration-under-robot",
+        ),
+        pytest.param(
+            "[robot]\nheading = 90" + CMD,
+            ["demo.toml: robot.heading: unknown key; 'heading' belongs in [robot.camera] or in [robot.start] (got 90)"],
+            id="nested-table-first",
+        ),
+        pytest.param(
+            "[sim]\nfps = 30" + CMD, ["demo.toml: sim.fps: unknown key; 'fps' belongs in [render] (got 30)"], id="render-key-in-sim"
+        ),
+        pytest.param(
+            "physics_hz = 500" + CMD,
+            ["demo.toml: physics_hz: unknown key; 'physics_hz' belongs in [sim] (got 500)"],
+            id="sim-key-at-top",
+        ),
+        pytest.param(
+            # A near spelling still gets difflib's guess.
+            "[sim]\nphysics_hzz = 500" + CMD,
+            ["demo.toml: sim.physics_hzz: unknown key; did you mean 'physics_hz'? (got 500)"],
+            id="typo-still-suggests",
+        ),
+        pytest.param(
+            "[[commands]]\nwait = 1\nduration = 2\n",
+            ["demo.toml: commands[0].duration: does not apply to a wait command (it takes only the number of seconds) (got 2)"],
+            id="modifier-of-another-action-wait",
+        ),
+        pytest.param(
+            "[[commands]]\ngoto = { x = 1, y = 1, heading = 0 }\nduration = 2\n",
+            ["demo.toml: commands[0].duration: does not apply to a goto command (it takes timeout, tolerance) (got 2)"],
+            id="modifier-of-another-action-goto",
+        ),
+        pytest.param(
+            "[field]\nobstacles = 3" + CMD,
+            ["demo.toml: field.obstacles: must be an array of tables, [[field.obstacles]] (got 3)"],
+            id="obstacles-full-path",
+        ),
+        pytest.param(
+            "[field.obstacles]\nx = 3" + CMD,
+            ["demo.toml: field.obstacles: must be an array of tables, [[field.obstacles]] (got { x = 3 })"],
+            id="obstacles-single-table",
+        ),
+        pytest.param(
+            "[commands]\nwait = 3\n",
+            ["demo.toml: commands: must be an array of tables, [[commands]] (got { wait = 3 })"],
+            id="commands-single-table",
+        ),
+        pytest.param(
+            "duration = 0.001" + CMD,
+            ["demo.toml: duration: must be at least one physics step, 1/physics_hz = 0.00417 s (got 0.001)"],
+            id="duration-below-one-step",
+        ),
+        pytest.param(
+            "duration = 0.01\n[sim]\nphysics_hz = 50" + CMD,
+            ["demo.toml: duration: must be at least one physics step, 1/physics_hz = 0.02 s (got 0.01)"],
+            id="duration-below-one-step-50hz",
+        ),
+        pytest.param(
+            "[render]\nwidth = 721" + CMD,
+            ["demo.toml: render.width: must be an even number of pixels >= 160 (got 721)"],
+            id="odd-width",
+        ),
+        pytest.param(
+            "[render]\nwidth = 158" + CMD,
+            ["demo.toml: render.width: must be an even number of pixels >= 160 (got 158)"],
+            id="narrow-width",
+        ),
+        pytest.param(
+            "[render]\nwidth = 8000" + CMD, ["demo.toml: render.width: must be at most 7680 pixels (got 8000)"], id="wide-width"
+        ),
+        pytest.param(
+            "[render]\nsnapshots = [0.5, 2.0]\n[[commands]]\nwait = 1.5\n",
+            ["demo.toml: render.snapshots[1]: must be within the run, 0 to 1.5 s (got 2)"],
+            id="snapshot-after-the-timeline",
+        ),
+        pytest.param(
+            'duration = 1\n[render]\nsnapshots = ["end", 1.25]\n[[commands]]\nwait = 3\n',
+            ["demo.toml: render.snapshots[1]: must be within the run, 0 to 1 s (got 1.25)"],
+            id="snapshot-after-the-duration",
+        ),
+    ],
+)
+def test_misplaced_keys_and_run_limits(text, expected):
+    assert errors(text) == expected
+
+
+def test_snapshot_limits_count_a_gotos_timeout_and_allow_the_end():
+    # The timeline is wait 1 + goto timeout 5: a snapshot at 6 s is the last moment.
+    cfg = load_scenario_text(
+        "[render]\nsnapshots = [6, 0]\n[[commands]]\nwait = 1\n[[commands]]\ngoto = { x = 1, y = 0, heading = 0 }\n"
+    )
+    assert cfg.render.snapshots == (6.0, 0.0)
+    # One step exactly is enough.
+    assert load_scenario_text("duration = 0.02\n[sim]\nphysics_hz = 50\ncontrol_hz = 50").duration == 0.02
+
+
+def test_snapshot_set_beyond_the_run_names_the_option():
+    with pytest.raises(ScenarioError, match=r"^--set render\.snapshots\[1\]: must be within the run, 0 to 1\.5 s \(got 2\)$"):
+        load_scenario_text("[[commands]]\nwait = 1.5\n", overrides={"render.snapshots": [0.5, 2.0]})
+
+
+def test_even_widths_pass():
+    assert load_scenario_text("[render]\nwidth = 160" + CMD).render.width == 160
+    assert load_scenario_text("[render]\nwidth = 722" + CMD).render.width == 722
+
+
+def test_every_obstacle_error_is_reported_whatever_the_others_state():
+    # obstacles[2] overlaps the start footprint; [0] and [1] reach outside the field, [3]
+    # and [4] are malformed. Every one is reported.
+    text = """
+[robot]
+start = { x = 0, y = 0, heading = 0 }
+[[field.obstacles]]
+shape = "box"
+x = 80
+y = 0
+width = 5
+height = 5
+[[field.obstacles]]
+shape = "circle"
+x = 70
+y = 0
+radius = 5
+[[field.obstacles]]
+shape = "circle"
+x = 2
+y = 0
+radius = 3
+[[field.obstacles]]
+shape = "polygon"
+x = 0
+y = 40
+points = [[0,0],[1,1]]
+[[field.obstacles]]
+shape = "triangle"
+x = 0
+y = -40
+[[commands]]
+wait = 1
+"""
+    assert errors(text, source="obst.toml") == [
+        "obst.toml: field.obstacles[0]: obstacle reaches outside the field (walls at ±72 in) (got x = 80, y = 0)",
+        "obst.toml: field.obstacles[1]: obstacle reaches outside the field (walls at ±72 in) (got x = 70, y = 0)",
+        "obst.toml: field.obstacles[3].points: must be an array of at least 3 [x, y] vertices (got [[0, 0], [1, 1]])",
+        'obst.toml: field.obstacles[4].shape: must be one of "box", "circle", "polygon" (got "triangle")',
+        "obst.toml: robot.start: the robot's footprint overlaps obstacle field.obstacles[2] at the start "
+        "(got { x = 0, y = 0, heading = 0 })",
+    ]
+
+
+def test_an_obstacle_with_another_error_keeps_its_name_for_expect():
+    # "crate" has a bad mass; [[expect]] crate_x must not be reported as an unknown key too.
+    text = '[[field.obstacles]]\nname = "crate"\nx = 30\nwidth = 4\nheight = 4\nmovable = true\nmass = -1' + CMD
+    text += "[[expect]]\ncrate_x = 30\n"
+    assert errors(text) == ["demo.toml: field.obstacles[0].mass: must be > 0 (got -1)"]
+
+
+def test_the_start_is_checked_against_the_walls_when_an_obstacle_is_bad():
+    text = '[robot]\nstart = { x = 70, y = 0, heading = 0 }\n[[field.obstacles]]\nshape = "hexagon"' + CMD
+    assert errors(text) == [
+        'demo.toml: field.obstacles[0].shape: must be one of "box", "circle", "polygon" (got "hexagon")',
+        "demo.toml: robot.start: the robot's 18 in x 18 in footprint, turned to its heading, reaches outside the "
+        "field (walls at ±72 in) (got { x = 70, y = 0, heading = 0 })",
+    ]
+
+
+def test_a_motor_given_by_its_numbers_is_named_custom():
+    from sandbox.presets import motor_preset
+
+    cfg = load_scenario_text("[robot.motor]\nfree_speed_rpm = 400\nstall_torque = 2" + CMD)
+    assert cfg.robot.motor.name == "custom"
+    assert cfg.robot.motor.free_speed_rpm == 400
+    # Unchanged numbers come from the default motor, still.
+    assert cfg.robot.motor.voltage == RobotConfig().motor.voltage
+    assert load_scenario_text('[robot.motor]\nname = "neverest"\nvoltage = 12' + CMD).robot.motor.name == "neverest"
+    named = load_scenario_text('[robot.motor]\npreset = "gobilda-5203-435"\nvoltage = 12' + CMD).robot.motor
+    assert named.name == "gobilda-5203-435" and named.free_speed_rpm == motor_preset("gobilda-5203-435").free_speed_rpm
+    assert load_scenario_text("[robot.motor]" + CMD).robot.motor.name == RobotConfig().motor.name
