@@ -1,22 +1,28 @@
 """The `sandbox` command (also `python -m sandbox`): a thin layer over the Python API.
 
     sandbox run [SCENARIO] [--out DIR] [--no-video] [--set key.path=value ...] [--layers L1,L2] [--quiet]
-    sandbox check PATH... [--jobs N] [--update]
+    sandbox check PATH... [--jobs N] [--update | --update-all]
     sandbox validate PATH...
     sandbox list
     sandbox bench [...]
 
 Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted.
+In `check`, a scenario the physics refuses (a ValueError from the simulation) is an
+error row and exit 2, unless an expectation also failed or a scenario crashed (exit 1).
+`run` prints `sandbox: note: ...` lines (stderr) for earlier outputs in DIR it did not
+rewrite, unless --quiet; `sandbox: warning: ...` lines always.
 `main(argv)` returns the exit code instead of exiting, so tests and notebooks can call it.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import difflib
 import os
 import re
 import sys
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -81,35 +87,43 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--layers", metavar="L1,L2", help=f"layers to draw, from: {','.join(LAYERS)}")
     run.add_argument("--quiet", "-q", action="store_true", help="no progress bars or file list")
-    run.set_defaults(func=_cmd_run)
+    run.set_defaults(func=_cmd_run, parser=run)
 
     check = sub.add_parser(
         "check",
         help="run scenarios headless and check every [[expect]]",
         description="Run scenario files (or every .toml in folders) headless, evaluate every [[expect]] "
-        "block and print a table. Exit 1 if any expectation fails.",
+        "block and print a table. Exit 1 if any expectation fails or a scenario crashes; exit 2 if a scenario "
+        "could not run because the simulation refused its input (an error row) and nothing else failed.",
     )
     check.add_argument("paths", nargs="+", metavar="PATH", help="scenario files or folders")
     check.add_argument("--jobs", "-j", type=int, default=1, metavar="N", help="run N scenarios in parallel processes")
-    check.add_argument(
+    update = check.add_mutually_exclusive_group()
+    update.add_argument(
         "--update",
         action="store_true",
-        help="write the measured values into the [[expect]] blocks (golden files), keeping the rest as written",
+        help="write the measured value into each [[expect]] value that FAILED, keeping the rest of the file "
+        "(passing values, comments, layout) as written",
     )
-    check.set_defaults(func=_cmd_check)
+    update.add_argument(
+        "--update-all",
+        action="store_true",
+        help="write every measured value into the [[expect]] blocks (golden files), passing ones too",
+    )
+    check.set_defaults(func=_cmd_check, parser=check)
 
     validate = sub.add_parser(
         "validate", help="check scenario files without running them", description="Validate scenario files."
     )
     validate.add_argument("paths", nargs="+", metavar="PATH", help="scenario files or folders")
-    validate.set_defaults(func=_cmd_validate)
+    validate.set_defaults(func=_cmd_validate, parser=validate)
 
     lst = sub.add_parser(
         "list",
         help="bundled scenarios, robot and motor presets",
         description="List the bundled scenarios and the robot and motor presets, one line each.",
     )
-    lst.set_defaults(func=_cmd_list)
+    lst.set_defaults(func=_cmd_list, parser=lst)
 
     bench = sub.add_parser(
         "bench",
@@ -131,7 +145,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         # argparse's REMAINDER would not pass on a leading --option.
         argv = ["bench", "--", *argv[1:]]
     try:
-        args = parser.parse_args(argv)
+        # Unknown arguments are parsed "known" first so the error below comes from the
+        # command's own parser, with its usage line (`usage: sandbox run ...`), not the top one.
+        args, extras = parser.parse_known_args(argv)
+        if extras:
+            owner = getattr(args, "parser", None) or parser
+            owner.error(f"unrecognized arguments: {' '.join(extras)}")
     except SystemExit as exc:  # --help, --version, usage errors
         return exc.code if isinstance(exc.code, int) else EXIT_USAGE
     if args.command is None:
@@ -197,7 +216,6 @@ def format_final(config: ScenarioConfig, final: dict[str, float]) -> str:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from sandbox.expect import evaluate_expectations, final_state, format_table, write_summary
-    from sandbox.testing import simulate
 
     overrides: dict[str, Any] = {}
     problems: list[Problem] = []
@@ -224,22 +242,23 @@ def _cmd_run(args: argparse.Namespace) -> int:
         config = replace(config, render=replace(config.render, layers=layers))
 
     out = Path(args.out) if args.out else Path("out") / _safe_dir_name(config.name)
-    trajectory = simulate(config)
-    results = evaluate_expectations(trajectory)
+    with _clean_warnings():
+        trajectory = _simulate_or_explain(config)
+        results = evaluate_expectations(trajectory)
 
-    written = []
-    trajectory.write_csv(out / "trajectory.csv")  # atomic itself
-    written.append(out / "trajectory.csv")
-    written.append(write_summary(out / "summary.json", trajectory, results))
-    if not args.no_video:
-        from sandbox import render
+        written = []
+        trajectory.write_csv(out / "trajectory.csv")  # atomic itself
+        written.append(out / "trajectory.csv")
+        written.append(write_summary(out / "summary.json", trajectory, results))
+        if not args.no_video:
+            from sandbox import render
 
-        written.append(
-            render.export_video(trajectory, out / "video.mp4", layers=config.render.layers, progress=not args.quiet)
-        )
-        written.extend(render.write_snapshots(trajectory, out / "snapshots", layers=config.render.layers))
-        if config.render.gif and hasattr(render, "export_gif"):
-            written.append(render.export_gif(trajectory, out / "video.gif"))
+            written.append(
+                render.export_video(trajectory, out / "video.mp4", layers=config.render.layers, progress=not args.quiet)
+            )
+            written.extend(render.write_snapshots(trajectory, out / "snapshots", layers=config.render.layers))
+            if config.render.gif and hasattr(render, "export_gif"):
+                written.append(render.export_gif(trajectory, out / "video.gif"))
 
     print(f"{config.name}: {format_final(config, final_state(trajectory))}")
     failed = [r for r in results if not r.passed]
@@ -250,7 +269,68 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         for path in written:
             print(f"wrote {path}")
+        for line in stale_output_notes(out, written, no_video=args.no_video, gif=config.render.gif):
+            print(line, file=sys.stderr)
     return EXIT_FAILED if failed else EXIT_OK
+
+
+def _simulate_or_explain(config: ScenarioConfig):
+    """Run `config`; a ValueError from the simulation (a limit the loader does not know,
+    such as the physics' stability bound) becomes a ScenarioError naming the file."""
+    from sandbox.testing import simulate
+
+    try:
+        return simulate(config)
+    except ScenarioError:
+        raise
+    except ValueError as err:
+        raise ScenarioError(_simulation_problem(config.source, err)) from None
+
+
+def _simulation_problem(source: str, err: ValueError) -> Problem:
+    message = str(err).strip() or type(err).__name__
+    # The physics often names the file itself already.
+    message = message.removeprefix(f"{source}: ")
+    return Problem(source, "", message)
+
+
+@contextlib.contextmanager
+def _clean_warnings():
+    """Show warnings raised inside (the renderer's, say) as one `sandbox: warning: ...` line
+    on stderr, not Python's file:line form; the previous handler comes back after."""
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"sandbox: warning: {message}", file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        warnings.showwarning = show
+        yield
+
+
+def stale_output_notes(out: Path, written: Sequence[Path], *, no_video: bool, gif: bool) -> list[str]:
+    """One line per kind of sandbox output in `out` that this run did not write.
+
+    The files are left alone (they may be someone's); the note says they are older.
+    """
+    fresh = {Path(p).resolve() for p in written}
+    notes = []
+    for name, why in (
+        ("video.mp4", "not written with --no-video"),
+        ("video.gif", "not written with --no-video" if no_video else "render.gif is false"),
+    ):
+        path = out / name
+        if path.is_file() and path.resolve() not in fresh:
+            notes.append(f"sandbox: note: {path} is from an earlier run ({why})")
+    snapshots = out / "snapshots"
+    old = sorted(p for p in snapshots.glob("*.png") if p.resolve() not in fresh) if snapshots.is_dir() else []
+    if old:
+        why = "not written with --no-video" if no_video else "not in this run's render.snapshots"
+        if len(old) == 1:
+            notes.append(f"sandbox: note: {old[0]} is from an earlier run ({why})")
+        else:
+            notes.append(f"sandbox: note: {len(old)} PNGs in {snapshots} are from an earlier run ({why})")
+    return notes
 
 
 # ----------------------------------------------------------------------------- check / validate
@@ -300,10 +380,18 @@ def _load_all(files: Sequence[Path]) -> list[ScenarioConfig]:
 
 @dataclass(frozen=True, slots=True)
 class _Checked:
+    """One scenario's outcome in `check`: its results, or why it has none.
+
+    `error` is a crash (a bug: any exception but ValueError); `invalid` is a ValueError
+    from the simulation, i.e. input the loader let through but the physics refused,
+    shown as ``FILE: message`` like any other bad input.
+    """
+
     path: str
     name: str
     results: tuple[Any, ...]
     error: str | None
+    invalid: str | None = None
 
 
 def _check_one(path: str) -> _Checked:
@@ -315,6 +403,8 @@ def _check_one(path: str) -> _Checked:
     try:
         trajectory = simulate(config)
         results = tuple(evaluate_expectations(trajectory))
+    except ValueError as exc:
+        return _Checked(path, config.name, (), None, str(_simulation_problem(config.source, exc)))
     except Exception as exc:  # a crash in one scenario is reported in its row, the rest still run
         return _Checked(path, config.name, (), f"{type(exc).__name__}: {exc}")
     return _Checked(path, config.name, results, None)
@@ -357,22 +447,41 @@ def _cmd_check(args: argparse.Namespace) -> int:
     if rows:
         print(format_table(rows))
     others = [
-        {"scenario": c.name, "status": c.error or "ran; no [[expect]] blocks"} for c in checked if c.error or not c.results
+        {"scenario": c.name, "status": _status(c)} for c in checked if c.error or c.invalid or not c.results
     ]
     if others:
         print(format_rows(others, ("scenario", "status")))
     n_fail = sum(not r.passed for _, r in rows)
     n_err = sum(c.error is not None for c in checked)
+    n_invalid = sum(c.invalid is not None for c in checked)
     print(
         f"{_count(len(checked), 'scenario')}, {_count(len(rows), 'expectation')}: {len(rows) - n_fail} passed, "
-        f"{n_fail} failed" + (f", {_count(n_err, 'scenario')} crashed" if n_err else "")
+        f"{n_fail} failed"
+        + (f", {_count(n_invalid, 'scenario')} could not run" if n_invalid else "")
+        + (f", {_count(n_err, 'scenario')} crashed" if n_err else "")
     )
-    if args.update:
+    if args.update or args.update_all:
+        n_updated = 0
         for c in checked:
-            if c.results and update_expectations(c.path, c.results):
-                print(f"updated {c.path}")
-        return EXIT_FAILED if n_err else EXIT_OK
-    return EXIT_FAILED if n_fail or n_err else EXIT_OK
+            chosen = [r for r in c.results if args.update_all or not r.passed]
+            n = update_expectations(c.path, chosen) if chosen else 0
+            if n:
+                print(f"updated {c.path}: {_count(n, 'expected value')}")
+            n_updated += n
+        scope = "--update-all: every measured value" if args.update_all else "--update: failed expectations only"
+        print(f"updated {_count(n_updated, 'expected value')} in total ({scope})")
+        n_fail = 0  # the failures were just written over
+    # A failed expectation or a crash is 1; bad input found only by the physics is 2,
+    # like bad input the loader finds; the first of those in that order wins.
+    if n_fail or n_err:
+        return EXIT_FAILED
+    return EXIT_USAGE if n_invalid else EXIT_OK
+
+
+def _status(c: _Checked) -> str:
+    if c.invalid:
+        return f"error: {c.invalid}"
+    return c.error or "ran; no [[expect]] blocks"
 
 
 def _rounded(value: float) -> float | int:
@@ -381,12 +490,14 @@ def _rounded(value: float) -> float | int:
     return int(v) if v.is_integer() else v
 
 
-def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) -> bool:
-    """Write measured values into a file's [[expect]] blocks, keeping everything else as written.
+def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) -> int:
+    """Write the measured values of `results` into a file's [[expect]] blocks, keeping
+    everything else as written (the caller picks which results: `check --update` passes
+    the failed ones, `--update-all` every one).
 
     Angles are written as the expected value plus the wrapped error, so a golden heading
-    stays near the number the file had rather than jumping by whole turns. Returns
-    whether the file changed.
+    stays near the number the file had rather than jumping by whole turns. Returns how
+    many values changed (0: the file is untouched).
     """
     import tomlkit
 
@@ -396,23 +507,28 @@ def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) ->
     text = path.read_text(encoding="utf-8")
     doc = tomlkit.parse(text)
     blocks = doc["expect"]
+    changed = 0
     for r in results:
         block = blocks[r.index]
         old = block.get(r.key)
-        new = tomlkit.item(_rounded(r.expected + r.error))
+        value = _rounded(r.expected + r.error)
+        if old is not None and not isinstance(old, bool) and old == value:
+            continue  # leave the file's own spelling of the number (24.0, 2.5e1) alone
+        new = tomlkit.item(value)
         trivia = getattr(old, "trivia", None)
         if trivia is not None:
             new.trivia.comment_ws = trivia.comment_ws
             new.trivia.comment = trivia.comment
         block[r.key] = new
-    out = tomlkit.dumps(doc)
-    if out == text:
-        return False
-    write_text_atomic(path, out)
-    return True
+        changed += 1
+    if changed:
+        write_text_atomic(path, tomlkit.dumps(doc))
+    return changed
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
+    from sandbox import simulation
+
     files = scenario_files(args.paths)
     problems = []
     for path in files:
@@ -420,6 +536,12 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             config = load_scenario(path)
         except ScenarioError as err:
             problems.extend(err.problems)
+            continue
+        try:
+            # Building the simulation (not running it) meets the physics' own limits too.
+            simulation.Simulation(config)
+        except ValueError as err:
+            problems.append(_simulation_problem(config.source, err))
             continue
         print(
             f"ok  {path}: {config.name}, {_count(len(config.commands), 'command')}, up to {_fmt(config.end_time)} s, "

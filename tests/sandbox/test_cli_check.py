@@ -1,4 +1,4 @@
-"""`sandbox check`: the bundled set passes, failures exit 1, bad files exit 2, --jobs, --update."""
+"""`sandbox check`: the bundled set passes, failures exit 1, bad files exit 2, --jobs, --update(-all)."""
 
 from __future__ import annotations
 
@@ -72,7 +72,8 @@ def test_update_writes_measured_values_and_keeps_comments(tmp_path, capsys):
     assert main(["check", str(path)]) == 1
     assert main(["check", str(path), "--update"]) == 0
     out = capsys.readouterr().out
-    assert f"updated {path}" in out
+    assert f"updated {path}: 1 expected value\n" in out
+    assert out.endswith("updated 1 expected value in total (--update: failed expectations only)\n")
     after = path.read_text()
     assert "x = 24   # was recorded on an old build\n# keep me\n" in after
     assert "tolerance = { position = 0.01, heading = 0.01 }  # tight" in after
@@ -82,12 +83,12 @@ def test_update_writes_measured_values_and_keeps_comments(tmp_path, capsys):
     assert main(["check", str(path)]) == 0
 
 
-def test_update_rewrites_only_measured_values_and_heading_stays_near_the_file(tmp_path, capsys):
+def test_update_all_rewrites_only_measured_values_and_heading_stays_near_the_file(tmp_path, capsys):
     src = bundled_scenarios()["lecture-rotation"]
     path = tmp_path / "rot.toml"
-    # 420 deg is 60 deg plus a turn: it passes, and --update keeps the file's turn count.
+    # 420 deg is 60 deg plus a turn: it passes, and --update-all keeps the file's turn count.
     path.write_text(src.read_text().replace("heading = 60\np_robot_x", "heading = 420\np_robot_x"))
-    assert main(["check", str(path), "--update"]) == 0
+    assert main(["check", str(path), "--update-all"]) == 0
     doc = tomllib.loads(path.read_text())
     assert doc["expect"][0]["heading"] == 420
     assert doc["expect"][0]["p_robot_x"] == -3.2154
@@ -125,3 +126,66 @@ def test_a_crashing_scenario_is_reported_in_its_row_and_exits_1(tmp_path, monkey
     out = capsys.readouterr().out
     assert ["lecture-translation", "RuntimeError:", "solver", "blew", "up"] in [line.split() for line in out.splitlines()]
     assert out.strip().endswith("1 scenario, 0 expectations: 0 passed, 0 failed, 1 scenario crashed")
+
+
+def test_update_leaves_passing_values_as_derived(tmp_path, capsys):
+    # y = 0 is derived (the spin ends where it began, within 3 in) and passes while the
+    # measurement is 2.09 in: --update must not write over it; --update-all does.
+    path = tmp_path / "spin.toml"
+    shutil.copy(bundled_scenarios()["field-centric-spin"], path)
+    before = path.read_text()
+    assert main(["check", str(path), "--update"]) == 0
+    out = capsys.readouterr().out
+    assert out.endswith("updated 0 expected values in total (--update: failed expectations only)\n")
+    assert "updated " + str(path) not in out
+    assert path.read_text() == before
+    assert main(["check", str(path), "--update-all"]) == 0
+    out = capsys.readouterr().out
+    assert f"updated {path}: " in out
+    assert out.strip().splitlines()[-1].endswith("in total (--update-all: every measured value)")
+    assert tomllib.loads(path.read_text())["expect"][0]["y"] != 0
+
+
+def test_update_and_update_all_exclude_each_other(capsys):
+    assert main(["check", str(LECTURE), "--update", "--update-all"]) == 2
+    assert capsys.readouterr().err.splitlines()[-1] == (
+        "sandbox check: error: argument --update-all: not allowed with argument --update"
+    )
+
+
+def _refuse(names, message):
+    """A simulate() that raises ValueError for the scenarios named, runs the rest."""
+    import sandbox.testing
+
+    real = sandbox.testing.simulate
+
+    def simulate(config):
+        if config.name in names:
+            raise ValueError(message)
+        return real(config)
+
+    return simulate
+
+
+def test_a_value_error_from_the_simulation_is_an_error_row_and_exits_2(tmp_path, monkeypatch, capsys):
+    import sandbox.testing
+
+    path = _copy(tmp_path)
+    monkeypatch.setattr(sandbox.testing, "simulate", _refuse({"lecture-translation"}, "physics_hz 3 is too low"))
+    assert main(["check", str(path)]) == 2
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].split() == ["scenario", "status"]
+    assert out[1] == f"lecture-translation  error: {path}: physics_hz 3 is too low"
+    assert out[-1] == "1 scenario, 0 expectations: 0 passed, 0 failed, 1 scenario could not run"
+
+
+def test_a_value_error_and_a_failed_expectation_exit_1(tmp_path, monkeypatch, capsys):
+    import sandbox.testing
+
+    failing = _copy(tmp_path, "a.toml", replace={'at = "end"\nx = 24\n': 'at = "end"\nx = 25\n'})
+    refused = _copy(tmp_path, "b.toml", replace={'name = "lecture-translation"': 'name = "refused"'})
+    monkeypatch.setattr(sandbox.testing, "simulate", _refuse({"refused"}, f"{refused}: sim.physics_hz is too low"))
+    assert main(["check", str(failing), str(refused)]) == 1
+    out = capsys.readouterr().out.splitlines()
+    assert f"refused   error: {refused}: sim.physics_hz is too low" in out
+    assert out[-1] == "2 scenarios, 7 expectations: 6 passed, 1 failed, 1 scenario could not run"

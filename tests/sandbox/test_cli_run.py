@@ -170,3 +170,116 @@ def test_python_dash_m_sandbox():
     done = subprocess.run([sys.executable, "-m", "sandbox", "--version"], capture_output=True, text=True, check=False)
     assert done.returncode == 0
     assert done.stdout.strip() == f"sandbox {sandbox.__version__}"
+
+
+def test_unknown_option_shows_the_commands_own_usage(capsys):
+    assert main(["run", "--bogus"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert err[0].startswith("usage: sandbox run [-h] [--out DIR]")
+    assert err[-1] == "sandbox run: error: unrecognized arguments: --bogus"
+    assert main(["check", "x.toml", "--frob"]) == 2
+    assert capsys.readouterr().err.splitlines()[-1] == "sandbox check: error: unrecognized arguments: --frob"
+    assert main(["--bogus"]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "usage: sandbox [-h] [--version] COMMAND ...",
+        "sandbox: error: unrecognized arguments: --bogus",
+    ]
+
+
+def _value_error(message):
+    def simulate(config):
+        raise ValueError(message)
+
+    return simulate
+
+
+def test_a_value_error_from_the_simulation_is_bad_input_without_a_traceback(tmp_path, monkeypatch, capsys):
+    import sandbox.testing
+
+    # The physics names the file itself, or not; either way the line names it once.
+    for message in (f"{LECTURE}: physics_hz 3 is too low for motor 'custom'", "physics_hz 3 is too low for motor 'custom'"):
+        monkeypatch.setattr(sandbox.testing, "simulate", _value_error(message))
+        out = tmp_path / "o"
+        assert main(["run", LECTURE, "--out", str(out)]) == 2
+        captured = capsys.readouterr()
+        assert captured.err == f"{LECTURE}: physics_hz 3 is too low for motor 'custom'\n"
+        assert captured.out == ""
+        assert not out.exists()
+
+
+def test_validate_builds_the_simulation_and_reports_its_value_error(tmp_path, monkeypatch, capsys):
+    import sandbox.simulation
+
+    def refuse(config, **kwargs):
+        raise ValueError("physics_hz 10 is too low for motor 'custom' on wheel inertia 0.001 kg m^2")
+
+    monkeypatch.setattr(sandbox.simulation, "Simulation", refuse)
+    assert main(["validate", LECTURE]) == 2
+    captured = capsys.readouterr()
+    assert captured.err == f"{LECTURE}: physics_hz 10 is too low for motor 'custom' on wheel inertia 0.001 kg m^2\n"
+    assert captured.out == ""
+
+
+def _fake_render(monkeypatch, warn=None):
+    """Stand-in renderer: writes the files `run` expects, optionally warning as it goes."""
+    import warnings
+
+    import sandbox.render
+
+    def export_video(trajectory, path, **kwargs):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(b"mp4")
+        return path
+
+    def write_snapshots(trajectory, folder, **kwargs):
+        if warn:
+            warnings.warn(warn, RuntimeWarning, stacklevel=2)
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "final.png").write_bytes(b"png")
+        return [folder / "final.png"]
+
+    monkeypatch.setattr(sandbox.render, "export_video", export_video)
+    monkeypatch.setattr(sandbox.render, "write_snapshots", write_snapshots)
+
+
+def test_render_warnings_are_one_clean_line_and_do_not_leak(tmp_path, monkeypatch, capsys):
+    import warnings
+
+    message = "render.snapshots: 4 s is after the run's end (1.2 s); showing the end"
+    _fake_render(monkeypatch, warn=message)
+    before = warnings.showwarning
+    assert main(["run", LECTURE, "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert err == f"sandbox: warning: {message}\n"  # --quiet keeps warnings
+    assert warnings.showwarning is before
+
+
+def test_earlier_outputs_left_in_the_folder_get_a_note(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "o"
+    (out / "snapshots").mkdir(parents=True)
+    for name in ("video.mp4", "video.gif", "snapshots/final.png", "snapshots/snapshot_2s.png", "notes.txt"):
+        (out / name).write_bytes(b"old")
+    assert main(["run", LECTURE, "--out", str(out), "--no-video"]) == 0
+    assert capsys.readouterr().err.splitlines() == [
+        f"sandbox: note: {out / 'video.mp4'} is from an earlier run (not written with --no-video)",
+        f"sandbox: note: {out / 'video.gif'} is from an earlier run (not written with --no-video)",
+        f"sandbox: note: 2 PNGs in {out / 'snapshots'} are from an earlier run (not written with --no-video)",
+    ]
+    assert (out / "video.mp4").read_bytes() == b"old"  # kept, not deleted
+    # --quiet drops the notes.
+    assert main(["run", LECTURE, "--out", str(out), "--no-video", "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+    # With video: the MP4 and final.png are fresh; the GIF (render.gif is false) and the
+    # old snapshot are not.
+    _fake_render(monkeypatch)
+    assert main(["run", LECTURE, "--out", str(out)]) == 0
+    assert capsys.readouterr().err.splitlines() == [
+        f"sandbox: note: {out / 'video.gif'} is from an earlier run (render.gif is false)",
+        f"sandbox: note: {out / 'snapshots' / 'snapshot_2s.png'} is from an earlier run (not in this run's render.snapshots)",
+    ]
+    assert (out / "video.mp4").read_bytes() == b"mp4"
+
+
+def test_a_clean_folder_gets_no_notes(tmp_path, capsys):
+    assert main(["run", LECTURE, "--out", str(tmp_path / "o"), "--no-video"]) == 0
+    assert capsys.readouterr().err == ""
