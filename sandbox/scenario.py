@@ -21,7 +21,8 @@ them all, one per line, as ``FILE: key.path: what is wrong (got VALUE)``.
 
 The schema (every length and angle in the file's `[units]`; defaults in brackets)::
 
-    name ["<file stem>"]  description [""]  duration [end of the timeline, s]  seed [0]
+    name ["<file stem>"]  description [""]  duration [end of the timeline, s; at least one physics step]
+    seed [0]
     [units]   length = "in" | "ft" | "m" | "cm" | "mm" ["in"];  angle = "deg" | "rad" ["deg"]
     [sim]     physics_hz [240]  control_hz [50]   (control_hz <= physics_hz)
     [field]   size [144 in]  walls [true]
@@ -31,8 +32,9 @@ The schema (every length and angle in the file's `[units]`; defaults in brackets
     [robot]   preset [none: the strafer's numbers], mass (kg), length, width, wheel_radius,
               half_track, half_wheelbase, friction (mu), zero_power = "brake" | "float",
               start = { x, y, heading } [origin]
-    [robot.motor]   preset, free_speed_rpm, stall_torque (N m at the wheel shaft),
-                    stall_current (A), free_current (A), voltage (V)
+    [robot.motor]   preset [the robot's motor], free_speed_rpm, stall_torque (N m at the wheel shaft),
+                    stall_current (A), free_current (A), voltage (V), name ["custom" when numbers
+                    are given without a preset]
     [robot.camera]  x, y, heading, fov [70 deg], range [144 in]
     [[points]]      name, x, y
     [[commands]]    exactly one of:
@@ -41,7 +43,8 @@ The schema (every length and angle in the file's `[units]`; defaults in brackets
         goto = { x, y, heading }, timeout [5 s], tolerance = { position, heading } or a number
                (the position tolerance) [0.5 in, 2 deg]
         wait = SECONDS
-    [render]  width [1280 px]  fps [30]  layers [all]  snapshots [["end"]]  gif [false]
+    [render]  width [1280 px, even, 160 to 7680]  fps [30]  layers [all]
+              snapshots [["end"]; times within the run, 0 to end_time s]  gif [false]
     [[expect]]  at = "end" | SECONDS ["end"], any of x, y, heading, vx, vy, omega,
                 odo_x, odo_y, odo_heading, <point>_robot_x, <point>_robot_y,
                 <obstacle>_x, <obstacle>_y, <obstacle>_heading;
@@ -54,7 +57,10 @@ the action's inline table -- not both.
 
 Checks beyond types and ranges: the robot's footprint, turned to its start heading,
 must lie inside the field and clear of every obstacle; obstacles must lie inside the
-field; goto targets too.
+field; goto targets too. These run on every part that read cleanly, so one bad
+obstacle does not hide another's overlap. A key that is valid in another table says
+where it belongs (``robot.duration: unknown key; 'duration' belongs at the top level
+or in [[commands]]``); otherwise a near spelling is suggested.
 """
 
 from __future__ import annotations
