@@ -257,7 +257,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 render.export_video(trajectory, out / "video.mp4", layers=config.render.layers, progress=not args.quiet)
             )
             written.extend(render.write_snapshots(trajectory, out / "snapshots", layers=config.render.layers))
-            if config.render.gif and hasattr(render, "export_gif"):
+            if config.render.gif:
                 written.append(render.export_gif(trajectory, out / "video.gif"))
 
     print(f"{config.name}: {format_final(config, final_state(trajectory))}")
