@@ -18,6 +18,7 @@ from kinematics.transforms import apply_homogeneous
 from sandbox.config import LAYERS, Obstacle
 from sandbox.render import draw, style
 from sandbox.render.hud import Hud, number
+from sandbox.render.labels import LabelPlacer, around_point, beside_tip
 from sandbox.render.layout import ONE, FrameLayout, to_fixed
 from sandbox.render.sampling import FrameState, TrajectorySampler
 from sandbox.render.sketch import RobotSketch
@@ -26,6 +27,14 @@ from sandbox.trajectory import Trajectory
 
 TILE = 24 * 0.0254
 """An FTC foam mat tile is 24 in square."""
+
+# Labels are placed in this order, so the earlier ones keep their natural spot: the robot's
+# axes first (they move with the robot and are what the lecture is about), then the tracked
+# points' readouts, then the camera's axes, which give way to both.
+ROBOT_AXES, POINTS, CAMERA_AXES = 0, 1, 2
+
+LabelRequest = tuple[int, list[tuple[str, tuple[int, int, int]]], float, tuple[int, int], list[tuple[float, float]]]
+"""(priority, lines of (text, colour), font scale, chip size (w, h) px, candidate top-left corners px)."""
 
 
 def resolve_layers(layers: Iterable[str] | None, default: Iterable[str]) -> frozenset[str]:
@@ -93,6 +102,11 @@ class Renderer:
         self._points_px = to_fixed(self.layout.to_pixels(self._points_field))
         self._trail_px = to_fixed(self.layout.to_pixels(self._sampler.poses[:, :2]))
         self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes)
+        # The field axes' labels and arrows are in the background; each frame's labels avoid them.
+        self._static_labels: list[tuple[float, float, float, float]] = []
+        self._static_segments: list[tuple[float, float, float, float]] = []
+        self._static_chips: list[tuple[list[tuple[str, tuple[int, int, int]]], tuple[int, int], float]] = []
+        self._label_boxes: list[tuple[str, tuple[float, float, float, float]]] = []
         self._background = self._draw_background()
         # The trail up to the last row drawn, baked onto a copy of the background; frames
         # asked for in time order only add the new segments (see `_trail_base`).
@@ -118,6 +132,17 @@ class Renderer:
         self.draw_into(out, t)
         return out
 
+    @property
+    def label_boxes(self) -> list[tuple[str, tuple[float, float, float, float]]]:
+        """The text chips of the last frame drawn: (first line, (x0, y0, x1, y1)) in pixels,
+        x1 and y1 exclusive, the field axes' first. For checking that labels stay apart and on the floor."""
+        return list(self._label_boxes)
+
+    @property
+    def floor_box(self) -> tuple[int, int, int, int]:
+        """The floor inside the walls in pixels (x0, y0, x1, y1), x1 and y1 exclusive: where labels go."""
+        return self._field_box
+
     def state_at(self, t: float) -> FrameState:
         return self._sampler.at(t)
 
@@ -135,6 +160,10 @@ class Renderer:
 
         # Field layers draw into a view of the field square, so nothing spills onto the HUD.
         canvas = out[:, : self.layout.panel_x]
+        # Labels are collected while drawing and placed last, in priority order, so they
+        # neither collide nor hide under later layers.
+        placer = LabelPlacer(self._field_box, self._static_labels, self._static_segments)
+        requests: list[LabelRequest] = []
         if "trail" in layers:
             self._draw_trail_tip(canvas, state, centre_px)
         if "field" in layers:
@@ -143,17 +172,23 @@ class Renderer:
             self._draw_odometry(canvas, state)
         if "robot" in layers:
             self._draw_robot(canvas, robot_px)
+            chassis = robot_px[self._sketch.chassis] / ONE
+            placer.add_keep_clear((*chassis.min(axis=0), *chassis.max(axis=0)))
         if "forces" in layers:
             self._draw_forces(canvas, state, image_from_robot)
-        if "camera" in layers and self._sketch.camera_wedge is not None:
+        camera = "camera" in layers and self._sketch.camera_wedge is not None
+        if camera:
             self._draw_camera(canvas, robot_px)
         points_robot = self._points_robot(state)
         if "vectors" in layers and len(self._points_field):
-            self._draw_vectors(canvas, centre_px)
+            self._draw_vectors(canvas, centre_px, placer)
         if "points" in layers and len(self._points_field):
-            self._draw_points(canvas, state, points_robot, centre_px)
+            self._draw_points(canvas, state, points_robot, placer, requests)
         if "axes" in layers:
-            self._draw_axes(canvas, robot_px)
+            self._draw_axes(canvas, robot_px, placer, requests)
+        if camera:
+            self._draw_camera_axes(canvas, robot_px, placer, requests)
+        self._draw_labels(canvas, placer, requests)
         if "hud" in layers:
             self._hud.dynamic(out, state, field_from_robot, self._points_field, points_robot)
         return out
@@ -223,21 +258,43 @@ class Renderer:
     def _draw_field_axes(self, img: np.ndarray) -> None:
         length = 0.14 * self.trajectory.config.field.size
         pts = to_fixed(self.layout.to_pixels([(0.0, 0.0), (length, 0.0), (0.0, length)]))
-        self._axis_pair(img, pts, ("x_f", "y_f"), self.sizes.line + 1)
+        placer = LabelPlacer(self._field_box)
+        requests: list[LabelRequest] = []
+        self._axis_pair(img, pts, ("x_f", "y_f"), self.sizes.line + 1, placer, requests, 0)
+        # Placed once, but drawn in every frame, on top: the vectors from the origin would
+        # otherwise run across these labels.
+        self._static_chips = [(lines, placer.place(candidates, size), scale)
+                              for _, lines, scale, size, candidates in requests]
+        self._static_labels = placer.placed
+        self._static_segments = placer.segments
 
     # ------------------------------------------------------------------ layers
     def _axis_pair(self, img: np.ndarray, pts: np.ndarray, labels: tuple[str, str], thickness: int,
-                   small: bool = False) -> None:
+                   placer: LabelPlacer, requests: list[LabelRequest], priority: int, small: bool = False) -> None:
+        """Arrows from pts[0] to pts[1] (x, red) and pts[2] (y, green), fixed-point pixels;
+        their labels are requested, to be placed with the others."""
         head = (5.0 if small else 7.0) * self.sizes.k
         draw.arrow(img, pts[0], pts[1], style.AXIS_X, thickness, head)
         draw.arrow(img, pts[0], pts[2], style.AXIS_Y, thickness, head)
-        scale, th = self.sizes.label_scale * (0.8 if small else 1.0), self.sizes.text_thickness
+        origin = pts[0] / ONE
+        scale, th = self.sizes.label_scale * (0.85 if small else 1.0), self.sizes.text_thickness
+        gap = 2.0 + 2.0 * self.sizes.k
         for tip, label, colour in ((pts[1], labels[0], style.AXIS_X_TEXT), (pts[2], labels[1], style.AXIS_Y_TEXT)):
-            direction = (tip - pts[0]).astype(float)
-            direction /= max(float(np.hypot(*direction)), 1.0)
-            w, h = draw.label_size([label], scale, th)
-            cx, cy = tip / ONE + direction * (0.5 * max(w, h) + 2)
-            draw.label(img, [(label, colour)], (int(cx - w / 2), int(cy - h / 2)), scale, th)
+            tip = tip / ONE
+            placer.add_segment(origin, tip)
+            size = draw.label_size([label], scale, th)
+            requests.append((priority, [(label, colour)], scale, size, beside_tip(origin, tip, size, gap)))
+
+    def _draw_labels(self, img: np.ndarray, placer: LabelPlacer, requests: list[LabelRequest]) -> None:
+        th = self.sizes.text_thickness
+        for lines, corner, scale in self._static_chips:
+            draw.label(img, lines, corner, scale, th)
+        ordered = sorted(requests, key=lambda r: r[0])
+        for _, lines, scale, size, candidates in ordered:
+            draw.label(img, lines, placer.place(candidates, size), scale, th)
+        # placer.placed starts with the static boxes, in the static chips' order.
+        names = [lines[0][0] for lines, _, _ in self._static_chips] + [r[1][0][0] for r in ordered]
+        self._label_boxes = list(zip(names, placer.placed))
 
     def _draw_movable(self, img: np.ndarray, state: FrameState) -> None:
         for i in self._movable:
@@ -302,8 +359,14 @@ class Renderer:
         wedge = px[sketch.camera_wedge] - np.array([x0 * ONE, y0 * ONE], dtype=px.dtype)
         draw.blend_poly(floor, wedge, style.CAMERA, 0.16, filled=True)
         draw.polyline(floor, wedge, style.CAMERA, sizes.thin)
-        axes = px[sketch.camera_axes]
-        self._axis_pair(img, axes, ("x_c", "y_c"), sizes.thin, small=True)
+
+    def _draw_camera_axes(self, img: np.ndarray, px: np.ndarray, placer: LabelPlacer,
+                          requests: list[LabelRequest]) -> None:
+        """The camera frame, thin and short, over the robot's axes (a camera mounted on the
+        robot's x axis shares that line), with a ring in the camera's colour at its origin."""
+        axes = px[self._sketch.camera_axes]
+        self._axis_pair(img, axes, ("x_c", "y_c"), self.sizes.thin, placer, requests, CAMERA_AXES, small=True)
+        draw.circle(img, axes[0], 3.5 * self.sizes.k + 1.0, style.CAMERA, self.sizes.thin)
 
     def _points_robot(self, state: FrameState) -> np.ndarray:
         """Tracked points in the robot frame (P, 2), m, through robot_from_field at this frame's pose.
@@ -316,50 +379,40 @@ class Renderer:
         robot_from_field = Pose(*map(float, state.pose)).robot_from_field().matrix
         return apply_homogeneous(np.asarray(robot_from_field, dtype=float), self._points_field)
 
-    def _draw_vectors(self, img: np.ndarray, centre_px: np.ndarray) -> None:
+    def _draw_vectors(self, img: np.ndarray, centre_px: np.ndarray, placer: LabelPlacer) -> None:
         sizes = self.sizes
         origin = to_fixed(self.layout.to_pixels([(0.0, 0.0)]))[0]
         head = 10.0 * sizes.k
         draw.arrow(img, origin, centre_px, style.FIELD_VECTOR, sizes.line, head)
+        placer.add_segment(origin / ONE, centre_px / ONE)
         for p in self._points_px:
             draw.arrow(img, origin, p, style.FIELD_POINT_VECTOR, sizes.line, head)
             draw.arrow(img, centre_px, p, style.ROBOT_VECTOR, sizes.line, head)
+            placer.add_segment(origin / ONE, p / ONE)
+            placer.add_segment(centre_px / ONE, p / ONE)
 
-    def _label_corner(self, anchor: np.ndarray, size: tuple[int, int], avoid: np.ndarray) -> tuple[int, int]:
-        """Top-left corner for a label beside `anchor` (pixels): of the four diagonal spots,
-        the one inside the field square farthest from `avoid` (the robot)."""
-        width, height = size
-        gap = 10.0 * self.sizes.k
-        square = self.layout.height
-        best, best_score = None, -np.inf
-        for dx in (gap, -gap - width):
-            for dy in (-gap - height, gap):
-                x, y = anchor[0] + dx, anchor[1] + dy
-                inside = 0 <= x and x + width <= square and 0 <= y and y + height <= square
-                centre = np.array([x + width / 2.0, y + height / 2.0])
-                score = float(np.hypot(*(centre - avoid))) + (0.0 if inside else -1e6)
-                if score > best_score:
-                    best, best_score = (x, y), score
-        x, y = best
-        return int(min(max(x, 0), square - width)), int(min(max(y, 0), square - height))
-
-    def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray,
-                     robot_centre_px: np.ndarray) -> None:
+    def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray, placer: LabelPlacer,
+                     requests: list[LabelRequest]) -> None:
         sizes = self.sizes
         units = self.trajectory.config.units
+        digits = self._hud.precision.length
         scale, th = sizes.label_scale, sizes.text_thickness
+        ring = 9.0 * sizes.k
+        gap = 10.0 * sizes.k
         for k, (point, p_px) in enumerate(zip(self.trajectory.config.points, self._points_px)):
             seen = state.points_in_view is not None and bool(state.points_in_view[k])
             draw.circle(img, p_px, 5.0 * sizes.k, style.POINT, -1)
             if seen:
-                draw.circle(img, p_px, 9.0 * sizes.k, style.CAMERA, sizes.line)
+                draw.circle(img, p_px, ring, style.CAMERA, sizes.line)
+            anchor = p_px / ONE
+            placer.add_keep_clear((anchor[0] - ring, anchor[1] - ring, anchor[0] + ring, anchor[1] + ring))
             fx, fy = units.length_from_si(self._points_field[k])
             rx, ry = units.length_from_si(points_robot[k])
-            lines = [(point.name, style.TEXT), (f"f_p = ({number(fx)}, {number(fy)})", style.FIELD_POINT_TEXT),
-                     (f"r_p = ({number(rx)}, {number(ry)})", style.ROBOT_VECTOR_TEXT)]
-            width, height = draw.label_size([s for s, _ in lines], scale, th)
-            x, y = self._label_corner(p_px / ONE, (width, height), robot_centre_px / ONE)
-            draw.label(img, lines, (x, y), scale, th)
+            lines = [(point.name, style.TEXT),
+                     (f"f_p = ({number(fx, digits)}, {number(fy, digits)})", style.FIELD_POINT_TEXT),
+                     (f"r_p = ({number(rx, digits)}, {number(ry, digits)})", style.ROBOT_VECTOR_TEXT)]
+            size = draw.label_size([s for s, _ in lines], scale, th)
+            requests.append((POINTS, lines, scale, size, around_point(anchor, size, gap)))
 
-    def _draw_axes(self, img: np.ndarray, px: np.ndarray) -> None:
-        self._axis_pair(img, px[self._sketch.axes], ("x_r", "y_r"), self.sizes.line)
+    def _draw_axes(self, img: np.ndarray, px: np.ndarray, placer: LabelPlacer, requests: list[LabelRequest]) -> None:
+        self._axis_pair(img, px[self._sketch.axes], ("x_r", "y_r"), self.sizes.line, placer, requests, ROBOT_AXES)

@@ -97,7 +97,8 @@ class RobotSketch:
             c, s = math.cos(camera.heading), math.sin(camera.heading)
             robot_from_camera = np.array([[c, -s], [s, c]])
             origin = np.array([camera.x, camera.y])
-            cam_axis = 0.55 * axis_length
+            # Short, so the camera frame reads as a small frame at the mount, not a second robot frame.
+            cam_axis = 0.45 * axis_length
             add("camera_axes", origin + np.array([(0.0, 0.0), (cam_axis, 0.0), (0.0, cam_axis)]) @ robot_from_camera.T)
             angles = np.linspace(-camera.fov / 2.0, camera.fov / 2.0, WEDGE_STEPS)
             arc = camera.range * np.stack([np.cos(angles), np.sin(angles)], axis=1)
