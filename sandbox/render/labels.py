@@ -75,7 +75,8 @@ def clamp_box(x: float, y: float, w: float, h: float, bounds: Box) -> tuple[floa
     return x, y
 
 
-def beside_tip(tail: Sequence[float], tip: Sequence[float], size: tuple[int, int], gap: float) -> list[tuple[float, float]]:
+def beside_tip(tail: Sequence[float], tip: Sequence[float], size: tuple[int, int],
+               gap: float) -> list[tuple[float, float]]:
     """Candidate top-left corners for a `size` (w, h) label at an arrow's tip, in order:
     straight on past the tip, then either side of the head, then farther on, then either
     side a little way back along the shaft. Pixels."""
