@@ -226,7 +226,7 @@ class Hud:
         value_w, _ = draw.text_size(widest, hs, th)
         self._value_x = rows.x + rows.width  # right edge of the wheel-speed numbers
         self._bar_x0 = rows.x + name_w
-        self._bar_x1 = rows.x + rows.width - value_w - name_w // 2
+        self._bar_x1 = rows.x + rows.width - value_w - name_w
         # Pose and twist share three columns: the name, then the value right-aligned as wide as
         # the widest it gets (a field corner, half a turn, two turns a second).
         third = rows.width // 3
