@@ -89,4 +89,6 @@ class Sizes:
 
     @property
     def label_scale(self) -> float:
-        return 0.5 * self.k
+        # Field labels sit on chips with room around them, so below 720 px they shrink less
+        # than the rest: at 0.5 * k a 360 px frame's labels would be 6 px tall, unreadable.
+        return max(0.5 * self.k, 0.34)
