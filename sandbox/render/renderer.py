@@ -172,8 +172,14 @@ class Renderer:
             self._draw_odometry(canvas, state)
         if "robot" in layers:
             self._draw_robot(canvas, robot_px)
+            # A turned chassis's bounding box reaches far past its corners, so labels are kept
+            # off its outline and its middle instead.
             chassis = robot_px[self._sketch.chassis] / ONE
-            placer.add_keep_clear((*chassis.min(axis=0), *chassis.max(axis=0)))
+            for a, b in zip(chassis, np.roll(chassis, -1, axis=0)):
+                placer.add_segment(a, b)
+            centre = chassis.mean(axis=0)
+            half = 0.25 * float(np.hypot(*(chassis[0] - chassis[2])))
+            placer.add_keep_clear((centre[0] - half, centre[1] - half, centre[0] + half, centre[1] + half))
         if "forces" in layers:
             self._draw_forces(canvas, state, image_from_robot)
         camera = "camera" in layers and self._sketch.camera_wedge is not None
