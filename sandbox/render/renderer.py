@@ -30,8 +30,9 @@ TILE = 24 * 0.0254
 
 # Labels are placed in this order, so the earlier ones keep their natural spot: the robot's
 # axes first (they move with the robot and are what the lecture is about), then the tracked
-# points' readouts, then the camera's axes, which give way to both.
-ROBOT_AXES, POINTS, CAMERA_AXES = 0, 1, 2
+# points' readouts, then the camera's axes, which give way to both, then a note on an
+# odometry estimate that has left the field.
+ROBOT_AXES, POINTS, CAMERA_AXES, ODOMETRY = 0, 1, 2, 3
 
 LabelRequest = tuple[int, list[tuple[str, tuple[int, int, int]]], float, tuple[int, int], list[tuple[float, float]]]
 """(priority, lines of (text, colour), font scale, chip size (w, h) px, candidate top-left corners px)."""
@@ -182,6 +183,8 @@ class Renderer:
             placer.add_keep_clear((centre[0] - half, centre[1] - half, centre[0] + half, centre[1] + half))
         if "forces" in layers:
             self._draw_forces(canvas, state, image_from_robot)
+        if "odometry" in layers:
+            self._point_to_lost_estimate(canvas, state.odometry, centre_px / ONE, requests)
         camera = "camera" in layers and self._sketch.camera_wedge is not None
         if camera:
             self._draw_camera(canvas, robot_px)
@@ -333,6 +336,36 @@ class Renderer:
         draw.blend_poly(img, pts, style.ODOMETRY, 0.55, filled=False, thickness=self.sizes.line)
         heading = to_fixed(apply_homogeneous(image_from_estimate, sketch.points[sketch.axes][:2]))
         draw.segment(img, heading[0], heading[1], style.ODOMETRY, self.sizes.thin)
+
+    def _point_to_lost_estimate(self, img: np.ndarray, odometry: np.ndarray, robot: np.ndarray,
+                                requests: list[LabelRequest]) -> None:
+        """An estimate that has drifted off the floor (wheels spinning against a wall) would
+        vanish from the picture: point at it from the robot (over the chassis, which may be
+        against that wall), stopping at the floor's edge, and say where it is."""
+        estimate = self.layout.to_pixels(np.asarray(odometry[:2], dtype=float))[0]
+        x0, y0, x1, y1 = self._field_box
+        if x0 <= estimate[0] < x1 and y0 <= estimate[1] < y1:
+            return
+        # How far along robot -> estimate the floor's edge comes (Liang-Barsky exit parameter).
+        direction = estimate - robot
+        reach = 1.0
+        for d, c, lo, hi in ((direction[0], robot[0], x0, x1 - 1), (direction[1], robot[1], y0, y1 - 1)):
+            if d > 0:
+                reach = min(reach, (hi - c) / d)
+            elif d < 0:
+                reach = min(reach, (lo - c) / d)
+        tip = robot + max(reach, 0.0) * direction
+        sizes = self.sizes
+        draw.arrow(img, to_fixed(robot), to_fixed(tip), style.ODOMETRY, sizes.thin, 9.0 * sizes.k)
+        units, digits = self.trajectory.config.units, self._hud.precision.length
+        ox, oy = units.length_from_si(np.asarray(odometry[:2], dtype=float))
+        lines = [(f"odometry ({number(ox, digits)}, {number(oy, digits)}) off the field", style.ODOMETRY)]
+        scale = sizes.label_scale
+        size = draw.label_size([t for t, _ in lines], scale, sizes.text_thickness)
+        # Beside the edge arrow but clear of the robot, which may well be at that edge too.
+        robot_config = self.trajectory.config.robot
+        clear = self.layout.metres_to_pixels(0.5 * math.hypot(robot_config.length, robot_config.width))
+        requests.append((ODOMETRY, lines, scale, size, around_point(tip, size, clear)))
 
     def _draw_robot(self, img: np.ndarray, px: np.ndarray) -> None:
         sketch, sizes = self._sketch, self.sizes

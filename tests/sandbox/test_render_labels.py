@@ -123,3 +123,18 @@ def test_random_scenes_keep_every_label_on_the_floor():
         x0, y0, x1, y1 = renderer.floor_box
         for name, (a, b, c, d) in boxes:
             assert x0 <= a and c <= x1 and y0 <= b and d <= y1, name
+
+
+def test_an_odometry_estimate_off_the_field_is_pointed_at_and_named():
+    # Robot against the +x wall at 63 in; the wheels spun on, so odometry says 95.6 in.
+    config = lecture_config(start=Pose(63 * INCH, 0.0, 0.0), camera=False, obstacles=False)
+    traj = still_trajectory(config)
+    on_field = Renderer(traj)
+    on_field.frame_at(0.0)
+    assert not any(name.startswith("odometry") for name, _ in on_field.label_boxes)
+    lost = traj.odometry.copy()
+    lost[:, 0] = 95.6 * INCH
+    renderer = Renderer(replace(traj, odometry=lost))
+    renderer.frame_at(0.0)
+    names = labels_apart_and_on_the_floor(renderer)
+    assert "odometry (95.6, 0) off the field" in names
