@@ -2,8 +2,10 @@
 
 Layers (names in `sandbox.config.LAYERS`) are drawn in a fixed z-order chosen so nothing
 important hides: the field first, then the trail and the odometry ghost under the robot,
-then the robot, its forces, the camera wedge, the vectors and points, the frame axes on
-top, and the HUD panel beside the field.
+then the robot, its forces, the camera wedge, the vectors and points, the robot's axes and
+the camera's (thin and short, over the robot's, with which they may share a line), every
+text label last (placed by `sandbox.render.labels` so none covers another or crosses the
+walls), and the HUD panel beside the field.
 """
 
 from __future__ import annotations
