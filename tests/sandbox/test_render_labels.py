@@ -138,3 +138,13 @@ def test_an_odometry_estimate_off_the_field_is_pointed_at_and_named():
     renderer.frame_at(0.0)
     names = labels_apart_and_on_the_floor(renderer)
     assert "odometry (95.6, 0) off the field" in names
+
+
+@pytest.mark.parametrize("width", [640, 1280])
+def test_the_lecture_scene_s_point_label_stays_off_the_left_wall(width):
+    # Robot at (24, 36) in heading 90 deg, p at (-48, 24) in: the label used to sit left of p,
+    # as far from the robot as it could, and ran over the wall.
+    renderer = Renderer(still_trajectory(lecture_config(width=width)))
+    renderer.frame_at(0.0)
+    x0 = renderer.floor_box[0]
+    assert dict(labels_apart_and_on_the_floor(renderer))["p"][0] >= x0
