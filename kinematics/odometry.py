@@ -24,7 +24,7 @@ import numpy as np
 
 from kinematics import _validate
 from kinematics.mecanum import MecanumKinematics, WheelSpeeds
-from kinematics.state import Pose, Twist, exp_coordinates
+from kinematics.state import Pose, Twist, exp_coefficients_array
 from kinematics.transforms import cos_sin
 
 __all__ = ["MecanumOdometry", "euler_step", "exp_step"]
@@ -48,15 +48,12 @@ def euler_step(pose: Pose, displacement: Twist) -> Pose:
         raise ValueError(f"pose must be a Pose, got {type(pose).__name__}")
     if not isinstance(displacement, Twist):
         raise ValueError(f"displacement must be a Twist, got {type(displacement).__name__}")
-    return Pose(*_euler_coordinates(pose.x, pose.y, pose.theta, displacement.vx, displacement.vy, displacement.omega))
-
-
-def _euler_coordinates(
-    x: float, y: float, theta: float, dx: float, dy: float, dtheta: float
-) -> tuple[float, float, float]:
-    """:func:`euler_step` on plain floats, as `exp_coordinates` is `Pose.exp`."""
-    c, s = cos_sin(theta)
-    return x + c * dx - s * dy, y + s * dx + c * dy, theta + dtheta
+    c, s = cos_sin(pose.theta)
+    return Pose(
+        pose.x + c * displacement.vx - s * displacement.vy,
+        pose.y + s * displacement.vx + c * displacement.vy,
+        pose.theta + displacement.omega,
+    )
 
 
 class MecanumOdometry:
@@ -129,10 +126,9 @@ class MecanumOdometry:
     def update_many(self, wheel_angles: Any) -> np.ndarray:
         """Fold in a run of encoder readings at once; return the pose after each one.
 
-        The same integration as calling :meth:`update` once per row, with the wheel-delta
-        to body-displacement product done for all rows in one matrix multiply and the
-        steps on plain floats: a recorded run's odometry costs microseconds, not a Pose
-        and a Twist per tick.
+        The same integration as calling :meth:`update` once per row (to rounding), done
+        for all rows at once in numpy: a recorded run's odometry costs well under a
+        millisecond, not a Pose and a Twist per tick.
 
         Parameters
         ----------
@@ -157,16 +153,23 @@ class MecanumOdometry:
         if len(angles) == 0:
             return np.zeros((0, 3))
         deltas = np.diff(angles, axis=0, prepend=self._wheel_angles[np.newaxis, :])
-        displacements = (deltas @ self._kinematics.forward_matrix.T).tolist()
-        x, y, theta = self._pose.x, self._pose.y, self._pose.theta
-        step = exp_coordinates if self._method == "exp" else _euler_coordinates
-        poses = []
-        for dx, dy, dtheta in displacements:
-            x, y, theta = step(x, y, theta, dx, dy, dtheta)
-            poses.append((x, y, theta))
+        dx, dy, dtheta = (deltas @ self._kinematics.forward_matrix.T).T
+        start = self._pose
+        # The heading is a running sum, so the heading at the start of every interval is
+        # known at once, and with it every interval's field-frame step: no loop needed.
+        # (Summing from the start value keeps the same order as one update at a time.)
+        theta = np.cumsum(np.concatenate(([start.theta], dtheta)))
+        if self._method == "exp":
+            a, b = exp_coefficients_array(dtheta)
+            dx, dy = a * dx - b * dy, b * dx + a * dy
+        c, s = np.cos(theta[:-1]), np.sin(theta[:-1])
+        x = np.cumsum(np.concatenate(([start.x], c * dx - s * dy)))
+        y = np.cumsum(np.concatenate(([start.y], s * dx + c * dy)))
+        poses = np.column_stack([x[1:], y[1:], theta[1:]])
+        x, y, theta = (float(v) for v in poses[-1])
         self._pose = Pose(x, y, theta)
         self._wheel_angles = angles[-1].copy()
-        return np.array(poses)
+        return poses
 
     def __repr__(self) -> str:
         return f"MecanumOdometry(method={self._method!r}, pose={self._pose!r})"

@@ -44,6 +44,21 @@ def _exp_coefficients(angle: float) -> tuple[float, float]:
     return cos_sin(angle)[1] / angle, 2.0 * half_sin * half_sin / angle
 
 
+def exp_coefficients_array(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`_exp_coefficients` for an array of angles: the same series below `_SERIES_BELOW`,
+    the closed form above it, elementwise."""
+    a = np.asarray(angles, dtype=float)
+    a2 = a * a
+    small = np.abs(a) < _SERIES_BELOW
+    safe = np.where(small, 1.0, a)  # keeps 0/0 out of the closed form's unused lanes
+    half_sin = np.sin(safe / 2.0)
+    sin_over = np.where(small, 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)), np.sin(safe) / safe)
+    versine_over = np.where(
+        small, a / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0))), 2.0 * half_sin * half_sin / safe
+    )
+    return sin_over, versine_over
+
+
 def exp_coordinates(
     x: float, y: float, theta: float, dx: float, dy: float, dtheta: float
 ) -> tuple[float, float, float]:

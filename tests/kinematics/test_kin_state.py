@@ -259,3 +259,16 @@ def test_bad_arguments_to_methods():
         State((0, 0, 0), Twist())
     with pytest.raises(ValueError, match=r"factor must be finite, got inf"):
         Twist(1, 0, 0) * math.inf
+
+
+def test_exp_coefficients_array_matches_the_scalar_form_across_the_series_switch():
+    from kinematics.state import _SERIES_BELOW, _exp_coefficients, exp_coefficients_array
+
+    angles = np.array([0.0, 1e-9, -1e-9, 0.999 * _SERIES_BELOW, _SERIES_BELOW, -1.001 * _SERIES_BELOW,
+                       0.3, -2.0, math.pi, 6.0])
+    got_a, got_b = exp_coefficients_array(angles)
+    for angle, a, b in zip(angles, got_a, got_b):
+        want_a, want_b = _exp_coefficients(float(angle))
+        # abs: the scalar form snaps sin(pi) to 0; numpy's sin(pi) is 1.2e-16.
+        assert a == pytest.approx(want_a, rel=4e-16, abs=1e-16)
+        assert b == pytest.approx(want_b, rel=4e-16, abs=1e-16)
