@@ -136,6 +136,10 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class OutputError(Exception):
+    """An output folder or file that cannot be written: bad usage, exit code 2."""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
     parser = build_parser()
@@ -164,6 +168,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("sandbox: interrupted; no partial output was kept", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except OutputError as err:
+        print(f"sandbox: {err}", file=sys.stderr)
+        return EXIT_USAGE
     except BrokenPipeError:
         # `sandbox check ... | head`: the reader left; say nothing more, and keep Python's
         # exit-time flush from raising again.
@@ -242,23 +249,30 @@ def _cmd_run(args: argparse.Namespace) -> int:
         config = replace(config, render=replace(config.render, layers=layers))
 
     out = Path(args.out) if args.out else Path("out") / _safe_dir_name(config.name)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"--out {out}: is a file, not a folder")
     with _clean_warnings():
         trajectory = _simulate_or_explain(config)
         results = evaluate_expectations(trajectory)
 
         written = []
-        trajectory.write_csv(out / "trajectory.csv")  # atomic itself
-        written.append(out / "trajectory.csv")
-        written.append(write_summary(out / "summary.json", trajectory, results))
-        if not args.no_video:
-            from sandbox import render
+        try:
+            trajectory.write_csv(out / "trajectory.csv")  # atomic itself
+            written.append(out / "trajectory.csv")
+            written.append(write_summary(out / "summary.json", trajectory, results))
+            if not args.no_video:
+                from sandbox import render
 
-            written.append(
-                render.export_video(trajectory, out / "video.mp4", layers=config.render.layers, progress=not args.quiet)
-            )
-            written.extend(render.write_snapshots(trajectory, out / "snapshots", layers=config.render.layers))
-            if config.render.gif:
-                written.append(render.export_gif(trajectory, out / "video.gif"))
+                written.append(
+                    render.export_video(trajectory, out / "video.mp4", layers=config.render.layers,
+                                        progress=not args.quiet)
+                )
+                written.extend(render.write_snapshots(trajectory, out / "snapshots", layers=config.render.layers))
+                if config.render.gif:
+                    written.append(render.export_gif(trajectory, out / "video.gif"))
+        except OSError as err:
+            where = err.filename if err.filename is not None else out
+            raise OutputError(f"cannot write {where}: {err.strerror or err}") from None
 
     print(f"{config.name}: {format_final(config, final_state(trajectory))}")
     failed = [r for r in results if not r.passed]

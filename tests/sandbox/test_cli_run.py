@@ -283,3 +283,20 @@ def test_earlier_outputs_left_in_the_folder_get_a_note(tmp_path, monkeypatch, ca
 def test_a_clean_folder_gets_no_notes(tmp_path, capsys):
     assert main(["run", LECTURE, "--out", str(tmp_path / "o"), "--no-video"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_an_out_that_is_a_file_is_a_usage_error_before_anything_runs(tmp_path, capsys):
+    target = tmp_path / "trajectory.csv"
+    target.write_text("keep me")
+    assert main(["run", LECTURE, "--out", str(target), "--no-video"]) == 2
+    assert capsys.readouterr().err.strip() == f"sandbox: --out {target}: is a file, not a folder"
+    assert target.read_text() == "keep me"
+
+
+def test_an_out_that_cannot_be_created_is_a_usage_error_without_traceback(tmp_path, capsys):
+    blocker = tmp_path / "blocker"
+    blocker.write_text("")
+    out = blocker / "inside"  # a folder inside a file cannot exist
+    assert main(["run", LECTURE, "--out", str(out), "--no-video"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"sandbox: cannot write {out}") and "Traceback" not in err
