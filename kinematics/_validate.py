@@ -26,7 +26,7 @@ def finite_float(value: Any, name: str) -> float:
     >>> finite_float(3, "x")
     3.0
     """
-    if isinstance(value, (bool, np.bool_)):
+    if isinstance(value, (bool, np.bool_, str, bytes)):
         raise ValueError(f"{name} must be a finite number, got {_describe(value)}")
     try:
         number = float(value)
@@ -40,8 +40,12 @@ def finite_float(value: Any, name: str) -> float:
 def positive_float(value: Any, name: str) -> float:
     """``value`` as a float; ``ValueError`` unless it is finite and > 0.
 
-    >>> positive_float("0.5", "r")
+    >>> positive_float(0.5, "r")
     0.5
+    >>> positive_float("0.5", "r")   # text is not a number, even when it reads as one
+    Traceback (most recent call last):
+    ...
+    ValueError: r must be a finite number, got '0.5'
     """
     number = finite_float(value, name)
     if number <= 0.0:
@@ -52,12 +56,24 @@ def positive_float(value: Any, name: str) -> float:
 def float_array(value: Any, name: str) -> np.ndarray:
     """``value`` as a finite float64 array (a copy); ``ValueError`` otherwise."""
     try:
+        if np.asarray(value).dtype.kind in "USO" and not _all_numbers(value):
+            raise TypeError("text or objects, not numbers")
         array = np.array(value, dtype=np.float64)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be numeric, got {_describe(value)}") from None
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must be finite, got {_describe(value)}")
     return array
+
+
+def _all_numbers(value: Any) -> bool:
+    """True if every leaf of a nested list/tuple is a real number (object arrays of
+    Python numbers are fine; strings are not)."""
+    if isinstance(value, (str, bytes)):
+        return False
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return all(_all_numbers(v) for v in value)
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
 
 
 def vector(value: Any, length: int, name: str) -> np.ndarray:

@@ -53,6 +53,9 @@ class WheelSpeeds:
     rb: float
     rf: float
 
+    # numpy scalars on the left (np.float64(2) * x) defer to __rmul__ and keep the type.
+    __array_priority__ = 1.0
+
     def __post_init__(self) -> None:
         for name in WHEEL_NAMES:
             object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
@@ -73,6 +76,31 @@ class WheelSpeeds:
 
     def __len__(self) -> int:
         return 4
+
+    def __mul__(self, factor: Any) -> WheelSpeeds:
+        k = _validate.finite_float(factor, "factor")
+        return WheelSpeeds(self.lf * k, self.lb * k, self.rb * k, self.rf * k)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, divisor: Any) -> WheelSpeeds:
+        k = _validate.finite_float(divisor, "divisor")
+        if k == 0.0:
+            raise ValueError("divisor must not be 0")
+        return WheelSpeeds(self.lf / k, self.lb / k, self.rb / k, self.rf / k)
+
+    def __add__(self, other: Any) -> WheelSpeeds:
+        if not isinstance(other, WheelSpeeds):
+            return NotImplemented
+        return WheelSpeeds(self.lf + other.lf, self.lb + other.lb, self.rb + other.rb, self.rf + other.rf)
+
+    def __sub__(self, other: Any) -> WheelSpeeds:
+        if not isinstance(other, WheelSpeeds):
+            return NotImplemented
+        return WheelSpeeds(self.lf - other.lf, self.lb - other.lb, self.rb - other.rb, self.rf - other.rf)
+
+    def __neg__(self) -> WheelSpeeds:
+        return WheelSpeeds(-self.lf, -self.lb, -self.rb, -self.rf)
 
     def __iter__(self) -> Iterator[float]:
         return iter((self.lf, self.lb, self.rb, self.rf))

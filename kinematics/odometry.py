@@ -145,11 +145,9 @@ class MecanumOdometry:
         array([[1., 0., 0.],
                [2., 0., 0.]])
         """
-        angles = np.asarray(wheel_angles, dtype=float)
+        angles = _validate.float_array(wheel_angles, "wheel_angles")
         if angles.ndim != 2 or angles.shape[1] != 4:
             raise ValueError(f"wheel_angles must have shape (N, 4), got shape {angles.shape}")
-        if not np.all(np.isfinite(angles)):
-            raise ValueError(f"wheel_angles must be finite, got {angles[~np.isfinite(angles)][0]!r}")
         if len(angles) == 0:
             return np.zeros((0, 3))
         deltas = np.diff(angles, axis=0, prepend=self._wheel_angles[np.newaxis, :])

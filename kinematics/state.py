@@ -107,6 +107,9 @@ class Twist:
     vy: float = 0.0
     omega: float = 0.0
 
+    # numpy scalars on the left (np.float64(2) * x) defer to __rmul__ and keep the type.
+    __array_priority__ = 1.0
+
     def __post_init__(self) -> None:
         for name in ("vx", "vy", "omega"):
             object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
@@ -120,6 +123,11 @@ class Twist:
     def as_vector(self) -> np.ndarray:
         """xi = [vx, vy, omega], shape (3,)."""
         return np.array([self.vx, self.vy, self.omega])
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
+        # np.asarray(x) gives the lecture's vector, not an object array.
+        vector = self.as_vector()
+        return vector if dtype is None else vector.astype(dtype)
 
     @classmethod
     def from_field_velocity(cls, velocity_field: Any, omega: float, theta: float) -> Twist:
@@ -155,6 +163,23 @@ class Twist:
         return Twist(self.vx * k, self.vy * k, self.omega * k)
 
     __rmul__ = __mul__
+
+    def __truediv__(self, divisor: Any) -> Twist:
+        k = _validate.finite_float(divisor, "divisor")
+        if k == 0.0:
+            raise ValueError("divisor must not be 0")
+        return Twist(self.vx / k, self.vy / k, self.omega / k)
+
+    def __add__(self, other: Any) -> Twist:
+        # Twists of one body, both in its frame, add; anything else is not a twist sum.
+        if not isinstance(other, Twist):
+            return NotImplemented
+        return Twist(self.vx + other.vx, self.vy + other.vy, self.omega + other.omega)
+
+    def __sub__(self, other: Any) -> Twist:
+        if not isinstance(other, Twist):
+            return NotImplemented
+        return Twist(self.vx - other.vx, self.vy - other.vy, self.omega - other.omega)
 
     def __neg__(self) -> Twist:
         return Twist(-self.vx, -self.vy, -self.omega)
@@ -204,6 +229,11 @@ class Pose:
     def as_vector(self) -> np.ndarray:
         """q = [x, y, theta], shape (3,)."""
         return np.array([self.x, self.y, self.theta])
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
+        # np.asarray(x) gives the lecture's vector, not an object array.
+        vector = self.as_vector()
+        return vector if dtype is None else vector.astype(dtype)
 
     @property
     def translation(self) -> np.ndarray:
@@ -307,6 +337,11 @@ class State:
     def as_vector(self) -> np.ndarray:
         """x = [x, y, theta, vx, vy, omega], shape (6,)."""
         return np.concatenate([self.pose.as_vector(), self.twist.as_vector()])
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
+        # np.asarray(x) gives the lecture's vector, not an object array.
+        vector = self.as_vector()
+        return vector if dtype is None else vector.astype(dtype)
 
     def __repr__(self) -> str:
         return f"State({self.pose!r}, {self.twist!r})"

@@ -170,3 +170,17 @@ def test_bad_speeds_and_twists(drive):
         drive.desaturate([1, 2, 3, 4, 5], 1.0)
     with pytest.raises(ValueError, match=r"rb must be finite, got inf"):
         WheelSpeeds(0, 0, math.inf, 0)
+
+
+def test_wheel_speeds_scale_add_and_subtract_and_keep_their_names():
+    speeds = WheelSpeeds(1, 2, 3, 4)
+    assert speeds * 2 == 2 * speeds == np.float64(2) * speeds == WheelSpeeds(2, 4, 6, 8)
+    assert speeds + speeds - speeds == speeds
+    assert -speeds / 2 == WheelSpeeds(-0.5, -1, -1.5, -2)
+    with pytest.raises(ValueError, match="divisor must not be 0"):
+        speeds / 0
+
+
+def test_text_is_not_a_wheel_speed():
+    with pytest.raises(ValueError, match=r"wheel speeds u must be numeric, got \['1', '2', '3', '4'\]"):
+        MecanumKinematics(0.05, 0.2, 0.2).twist_from_wheel_speeds(["1", "2", "3", "4"])

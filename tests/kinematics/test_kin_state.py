@@ -272,3 +272,16 @@ def test_exp_coefficients_array_matches_the_scalar_form_across_the_series_switch
         # abs: the scalar form snaps sin(pi) to 0; numpy's sin(pi) is 1.2e-16.
         assert a == pytest.approx(want_a, rel=4e-16, abs=1e-16)
         assert b == pytest.approx(want_b, rel=4e-16, abs=1e-16)
+
+
+def test_twists_add_subtract_and_divide_and_states_convert_with_asarray():
+    twist = Twist(1.0, -2.0, 0.5)
+    assert twist + twist == 2 * twist == np.float64(2) * twist
+    assert twist - twist == Twist(0, 0, 0)
+    assert twist / 2 == Twist(0.5, -1.0, 0.25)
+    np.testing.assert_array_equal(np.asarray(Pose(1, 2, 3)), [1.0, 2.0, 3.0])
+    np.testing.assert_array_equal(np.asarray(State(Pose(1, 2, 3), twist)), [1.0, 2.0, 3.0, 1.0, -2.0, 0.5])
+    with pytest.raises(TypeError):
+        twist + Pose(0, 0, 0)  # a pose is not a velocity
+    with pytest.raises(ValueError, match="x must be a finite number, got '1'"):
+        Pose("1", 0, 0)
