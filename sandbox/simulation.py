@@ -63,6 +63,11 @@ class Simulation:
     """
 
     def __init__(self, config: ScenarioConfig, *, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
+        if not isinstance(config, ScenarioConfig):
+            raise TypeError(
+                f"Simulation takes a ScenarioConfig, got {type(config).__name__} {config!r:.60}; "
+                "for a file or a bundled name use sandbox.scenario.load_scenario(...) first"
+            )
         self.config = config
         requested_hz = _rate(config.sim.physics_hz, f"{config.source}: sim.physics_hz")
         self.control_hz = _rate(config.sim.control_hz, f"{config.source}: sim.control_hz")

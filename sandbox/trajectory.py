@@ -70,6 +70,13 @@ class Trajectory:
     def point_names(self) -> tuple[str, ...]:
         return tuple(p.name for p in self.config.points)
 
+    def __repr__(self) -> str:
+        end = float(self.t[-1]) if len(self) else 0.0
+        return (
+            f"Trajectory({self.config.name!r}: {len(self)} rows, t = 0 .. {end:g} s, "
+            f"points={self.point_names}, SI units)"
+        )
+
     def __len__(self) -> int:
         return int(self.t.shape[0])
 

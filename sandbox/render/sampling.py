@@ -8,6 +8,8 @@ spinning back through zero. Flags (slip) and counts (contacts) take the earlier 
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -121,6 +123,10 @@ class TrajectorySampler:
 
     def at(self, t: float) -> FrameState:
         """The state at time `t` seconds, clamped to the trajectory's span."""
+        if isinstance(t, (bool, str, bytes)) or not isinstance(t, (int, float, np.integer, np.floating)):
+            raise ValueError(f"t must be a time in seconds, got {t!r}")
+        if not math.isfinite(t):
+            raise ValueError(f"t must be finite, got {t!r}")
         times = self._t
         t = float(min(max(t, times[0]), times[-1]))
         n = times.shape[0]
