@@ -106,3 +106,15 @@ def test_sample_interpolates_and_final_is_the_last_row():
     assert trajectory.sample(1e6) == final
     assert trajectory.sample(-1.0)["x"] == trajectory.pose[0, 0]
     assert all(isinstance(v, float) for v in final.values())
+
+
+def test_repr_is_one_line_not_the_arrays():
+    trajectory = make()
+    text = repr(trajectory)
+    assert "\n" not in text and len(text) < 120
+    assert text.startswith(f"Trajectory({trajectory.config.name!r}: {len(trajectory)} rows, t = 0 .. ")
+
+
+def test_a_path_instead_of_a_config_says_how_to_load_it():
+    with pytest.raises(TypeError, match=r"Simulation takes a ScenarioConfig, got str 'default'; .*load_scenario"):
+        Simulation("default")

@@ -181,3 +181,10 @@ def test_a_bare_scene_without_points_camera_or_obstacles_renders_every_layer():
     traj = make_trajectory(config, duration=0.5)
     img = Renderer(traj, layers=LAYERS).frame_at(0.25)
     assert img.shape == (360, 640, 3)
+
+
+@pytest.mark.parametrize("bad, message", [(float("nan"), "t must be finite, got nan"),
+                                          ("1", "t must be a time in seconds, got '1'")])
+def test_frame_at_names_a_bad_time(bad, message):
+    with pytest.raises(ValueError, match=message):
+        Renderer(make_trajectory(duration=0.5)).frame_at(bad)
