@@ -214,7 +214,7 @@ def export_video(
     trajectory : Trajectory
         The run; fps, width and layers default to its `[render]` settings.
     path : path-like
-        Output file (conventionally ``.mp4``); written atomically.
+        Output file, ending in ``.mp4``; written atomically.
     layers : iterable of str, optional
         Layers to draw instead of `[render] layers`.
     progress : bool
@@ -232,6 +232,9 @@ def export_video(
         The final path.
     """
     final = Path(path)
+    if final.suffix.lower() != ".mp4":
+        # The container is always MP4; another extension would mislabel the file.
+        raise ValueError(f"video path must end in .mp4, got {str(final)!r}")
     renderer = Renderer(trajectory, layers=layers, width=width)
     times = renderer.frame_times()
     height, frame_width = renderer.shape[:2]
@@ -279,6 +282,8 @@ def export_gif(
     if int(width) < 80:
         raise ValueError(f"gif width must be at least 80 px, got {width!r}")
     final = Path(path)
+    if final.suffix.lower() != ".gif":
+        raise ValueError(f"GIF path must end in .gif, got {str(final)!r}")
     renderer = Renderer(trajectory, layers=layers, width=max(2 * int(width), 160))
     times = np.arange(frame_count(renderer.end_time, fps)) / fps
     height, frame_width = renderer.shape[:2]

@@ -221,3 +221,12 @@ def test_still_has_the_video_frame_size_whatever_the_supersampling(tmp_path):
     assert cv2.imread(str(out)).shape == (362, 642, 3)
     with pytest.raises(ValueError, match="even number of pixels, got 321"):
         write_still(traj, tmp_path / "odd.png", width=321)
+
+
+def test_a_video_or_gif_path_with_another_extension_is_refused(tmp_path):
+    traj = make_trajectory(duration=0.2)
+    with pytest.raises(ValueError, match=r"video path must end in \.mp4, got '.*x\.avi'"):
+        export_video(traj, tmp_path / "x.avi")
+    with pytest.raises(ValueError, match=r"GIF path must end in \.gif, got '.*x\.mp4'"):
+        export_gif(traj, tmp_path / "x.mp4")
+    assert list(tmp_path.iterdir()) == []
