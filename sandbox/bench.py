@@ -197,8 +197,8 @@ SECTIONS: dict[str, Section] = {"physics": _physics_section, "export": _export_s
 returning the lines to print. A new benchmark adds its entry here."""
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m sandbox.bench", description="Print speed figures.")
+def main(argv: Sequence[str] | None = None, *, prog: str = "python -m sandbox.bench") -> int:
+    parser = argparse.ArgumentParser(prog=prog, description="Print speed figures.")
     parser.add_argument("--only", choices=sorted(SECTIONS), action="append", help="run only this section (repeatable)")
     parser.add_argument("--repeats", type=int, default=3, help="timed repeats per measurement; best is reported")
     parser.add_argument("--seconds", type=float, default=BENCH_SECONDS, help="simulated seconds for the physics run")

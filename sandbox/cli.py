@@ -600,7 +600,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     if rest[:1] == ["--"]:
         rest = rest[1:]
     try:
-        return int(bench.main(rest) or 0)
+        return int(bench.main(rest, prog="sandbox bench") or 0)
     except SystemExit as exc:
         return exc.code if isinstance(exc.code, int) else EXIT_USAGE
 
