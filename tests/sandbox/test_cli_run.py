@@ -146,9 +146,9 @@ def test_bench_passes_its_arguments_on(monkeypatch):
     import sandbox.bench
 
     seen = []
-    monkeypatch.setattr(sandbox.bench, "main", lambda argv: seen.append(argv) or 0)
+    monkeypatch.setattr(sandbox.bench, "main", lambda argv, prog: seen.append((argv, prog)) or 0)
     assert main(["bench", "--repeats", "1"]) == 0
-    assert seen == [["--repeats", "1"]]
+    assert seen == [(["--repeats", "1"], "sandbox bench")]
 
 
 @pytest.mark.parametrize("command", [[], ["run"], ["check"], ["validate"], ["list"]])
