@@ -153,6 +153,12 @@ class RobotConfig:
     friction: float = 0.9
     """Tyre-floor friction coefficient mu; each wheel's force is capped at mu * m * g / 4."""
     zero_power: Literal["brake", "float"] = "brake"
+    encoder_cpr: float = 0.0
+    """Encoder counts per wheel revolution (goBILDA 5203 312 rpm: 537.7); 0 reads the
+    wheel angle exactly. Readings are whole counts, so odometry sees quantised steps."""
+    encoder_noise: float = 0.0
+    """Standard deviation of each encoder reading's error, rad; drawn from the scenario's
+    seeded generator, so a run is still the same run after run."""
     motor: MotorConfig = dc_field(default_factory=MotorConfig)
     start: Pose = dc_field(default_factory=lambda: Pose(0.0, 0.0, 0.0))
     camera: CameraConfig | None = None

@@ -19,13 +19,15 @@ timeline is over), with a last row there if that is between ticks; without one i
 at the timeline's nominal end the same way, or, when the timeline has gotos (which can
 finish early), at the tick the last command finishes.
 
-What each row holds: see `sandbox.trajectory`. Wheel speeds are the wheels' own speeds,
-which the encoders integrate; odometry (`kinematics.odometry.MecanumOdometry`, "exp")
-reads those encoder angles every tick. Wheel forces are the last physics step's, and
+What each row holds: see `sandbox.trajectory`. Wheel speeds are the wheels' own speeds;
+`wheel_angles` are what the encoders report of the wheels' angles
+(`sandbox.physics.encoders`: exact by default, or whole counts with optional noise), and
+odometry (`kinematics.odometry.MecanumOdometry`, "exp") reads those every tick. Wheel forces are the last physics step's, and
 slip is set if the traction cap bound on any physics step since the previous row.
 
-Same config, same arrays, bit for bit: there is no randomness in the physics, the step is
-fixed and the order of every operation is fixed.
+Same config, same arrays, bit for bit: the step is fixed, the order of every operation is
+fixed, and the only randomness (encoder noise, when asked for) comes from a generator
+seeded with the scenario's `seed`.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ from kinematics.odometry import MecanumOdometry
 from kinematics.transforms import field_to_camera, field_to_robot
 from sandbox.config import GotoCommand, ScenarioConfig
 from sandbox.control import Controller
+from sandbox.physics.encoders import WheelEncoders
 from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain, physics_substeps
 from sandbox.physics.world import build_world
 from sandbox.trajectory import Trajectory
@@ -87,6 +90,9 @@ class Simulation:
         self.drivetrain = Drivetrain(config.robot, self.world.space, 1.0 / self.physics_hz, wheel_inertia)
         self.controller = Controller(config, self.drivetrain.kinematics, self.drivetrain.motor.free_speed)
         start = config.robot.start
+        # The scenario's seed drives every random thing in the run (today: encoder noise).
+        self._encoders = WheelEncoders(config.robot.encoder_cpr, config.robot.encoder_noise,
+                                       np.random.default_rng(config.seed))
         self.odometry = MecanumOdometry(self.drivetrain.kinematics, Pose(start.x, start.y, start.theta), method="exp")
         self._points_field = np.array([(p.x, p.y) for p in config.points], dtype=float).reshape(-1, 2)
         camera = config.robot.camera
@@ -195,7 +201,7 @@ class Simulation:
         rows["wheel_forces"].append(drive.wheel_forces() if self._steps else (0.0, 0.0, 0.0, 0.0))
         rows["slip"].append(tuple(self._slip_since_row))
         self._slip_since_row = [False, False, False, False]
-        rows["wheel_angles"].append(tuple(drive.wheel_angles))
+        rows["wheel_angles"].append(self._encoders.read(drive.wheel_angles))
         rows["contacts"].append(self._contacts())
         if self.world.obstacles:
             rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.obstacles))
