@@ -153,6 +153,10 @@ class RobotConfig:
     friction: float = 0.9
     """Tyre-floor friction coefficient mu; each wheel's force is capped at mu * m * g / 4."""
     zero_power: Literal["brake", "float"] = "brake"
+    battery_voltage: float | None = None
+    """Supply voltage, V; None runs the motors at their rated `voltage`. Power p applies
+    p times this voltage, so a fresh 13.5 V battery drives 12 % faster than the 12 V the
+    motor figures are quoted at, and a sagging 11 V one 8 % slower."""
     encoder_cpr: float = 0.0
     """Encoder counts per wheel revolution (goBILDA 5203 312 rpm: 537.7); 0 reads the
     wheel angle exactly. Readings are whole counts, so odometry sees quantised steps."""

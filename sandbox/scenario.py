@@ -31,7 +31,8 @@ The schema (every length and angle in the file's `[units]`; defaults in brackets
               movable [false], mass [0.5 kg], friction [0.4, floor], name (for <name>_x keys)
     [robot]   preset [none: the strafer's numbers], mass (kg), length, width, wheel_radius,
               half_track, half_wheelbase, friction (mu), zero_power = "brake" | "float",
-              encoder_cpr [0: exact] (counts per wheel revolution), encoder_noise [0] (angle,
+              battery_voltage [the motor's voltage] (V), encoder_cpr [0: exact] (counts
+              per wheel revolution), encoder_noise [0] (angle,
               standard deviation per reading, drawn from `seed`),
               start = { x, y, heading } [origin]
     [robot.motor]   preset [the robot's motor], free_speed_rpm, stall_torque (N m at the wheel shaft),
@@ -499,7 +500,7 @@ def _obstacle_outline(ob: Obstacle) -> tuple[str, Any]:
 _TOP_KEYS = ("name", "description", "duration", "seed", "units", "sim", "field", "robot", "points", "commands", "render", "expect")
 _ROBOT_KEYS = (
     "preset", "name", "mass", "length", "width", "wheel_radius", "half_track", "half_wheelbase",
-    "friction", "zero_power", "encoder_cpr", "encoder_noise", "start", "motor", "camera",
+    "friction", "zero_power", "battery_voltage", "encoder_cpr", "encoder_noise", "start", "motor", "camera",
 )  # fmt: skip
 _MOTOR_KEYS = ("preset", "name", "free_speed_rpm", "stall_torque", "stall_current", "free_current", "voltage")
 _OBSTACLE_KEYS = ("shape", "name", "x", "y", "heading", "width", "height", "radius", "points", "movable", "mass", "friction")
@@ -815,6 +816,8 @@ class _Loader:
             vals[key] = self.L(ctx.number(t, "robot", key, u.length_from_si(getattr(base, key)), gt=0))
         vals["friction"] = ctx.number(t, "robot", "friction", base.friction, gt=0, le=10)
         vals["zero_power"] = ctx.choice(t, "robot", "zero_power", ("brake", "float"), base.zero_power)
+        if "battery_voltage" in t:  # absent means the motor's own rated voltage
+            vals["battery_voltage"] = ctx.number(t, "robot", "battery_voltage", gt=0, le=48)
         vals["encoder_cpr"] = ctx.number(t, "robot", "encoder_cpr", base.encoder_cpr, ge=0)
         vals["encoder_noise"] = self.A(ctx.number(t, "robot", "encoder_noise", u.angle_from_si(base.encoder_noise), ge=0))
         vals["motor"] = self.read_motor(t, base.motor)

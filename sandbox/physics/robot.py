@@ -117,7 +117,7 @@ class Drivetrain:
         "body", "shape", "kinematics", "motor", "dt", "inertia",
         "_h", "_ainv", "_a", "_fx", "_fy", "_px", "_py", "_cap", "_tau_stall", "_inv_free",
         "_friction", "_brake", "_inv_j",
-        "powers", "wheel_speeds", "wheel_angles", "ground_torques", "slip",
+        "powers", "_drive", "_volts", "wheel_speeds", "wheel_angles", "ground_torques", "slip",
         "vx", "vy", "omega", "_slipped", "_coasting", "_space_step", "_apply", "_unit_forces", "_points",
         "_force_per_torque", "_h_flat", "_ainv_flat", "_block_inverses",
     )
@@ -186,6 +186,11 @@ class Drivetrain:
         self._force_per_torque = math.sqrt(2.0) / r
 
         self.powers = [0.0, 0.0, 0.0, 0.0]
+        # Power p puts p * V_battery across the motor; the torque-speed line is quoted at
+        # the motor's rated voltage, so the drive term scales by V_battery / V_rated.
+        battery = robot.motor.voltage if robot.battery_voltage is None else robot.battery_voltage
+        self._volts = _positive(battery, "battery_voltage") / _positive(robot.motor.voltage, "motor voltage")
+        self._drive = [0.0, 0.0, 0.0, 0.0]
         self.wheel_speeds = [0.0, 0.0, 0.0, 0.0]
         self.wheel_angles = [0.0, 0.0, 0.0, 0.0]
         self.ground_torques = (0.0, 0.0, 0.0, 0.0)
@@ -213,6 +218,7 @@ class Drivetrain:
     def set_powers(self, powers) -> None:
         """Commanded power per wheel (lf, lb, rb, rf), clipped to [-1, 1]."""
         self.powers = [min(1.0, max(-1.0, float(p))) for p in powers]
+        self._drive = [p * self._volts for p in self.powers]
         self._coasting = not self._brake and 0.0 in self.powers
 
     def step(self) -> bool:
@@ -235,7 +241,7 @@ class Drivetrain:
             m0, m1, m2, m3 = self._coast_torques()
         else:
             ts, kf = self._tau_stall, self._inv_free
-            p0, p1, p2, p3 = self.powers
+            p0, p1, p2, p3 = self._drive
             m0 = ts * (p0 - w0 * kf)
             m1 = ts * (p1 - w1 * kf)
             m2 = ts * (p2 - w2 * kf)
@@ -284,7 +290,7 @@ class Drivetrain:
     def _coast_torques(self) -> list[float]:
         """Motor torques when some wheel is at zero power in float mode (friction only there)."""
         out = []
-        for p, w in zip(self.powers, self.wheel_speeds):
+        for p, w in zip(self._drive, self.wheel_speeds):
             if p == 0.0:
                 ramp = w / FLOAT_FRICTION_SMOOTHING
                 out.append(-self._friction * (1.0 if ramp > 1.0 else -1.0 if ramp < -1.0 else ramp))

@@ -213,3 +213,14 @@ def test_a_timeline_of_fixed_commands_runs_to_its_nominal_end():
                             commands=(PowerCommand(powers=(1.0, 1.0, 1.0, 1.0), duration=1.5),))
     trajectory = Simulation(config).run()
     assert trajectory.t[-1] == pytest.approx(1.5, abs=0.5 / 333.0)
+
+
+@pytest.mark.parametrize("battery", [11.0, 13.5])
+def test_full_power_settles_at_the_free_speed_scaled_by_the_battery(battery):
+    # The torque-speed line is quoted at the motor's 12 V; p = 1 on a V battery drives the
+    # line's no-load point to w_free * V / 12, and the chassis follows through H_fk.
+    robot = replace(RobotConfig(), battery_voltage=battery)
+    trajectory = run(DriveCommand(forward=1.0, duration=1.5), robot=robot)
+    expected = top_speed(robot) * battery / robot.motor.voltage
+    assert trajectory.twist[-1, 0] == pytest.approx(expected, rel=0.005)
+    assert trajectory.powers[-2, 0] == 1.0  # the commanded power is still full, not scaled
