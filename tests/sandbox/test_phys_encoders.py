@@ -77,10 +77,3 @@ def test_scenario_keys_in_file_units():
     assert config.seed == 5
     assert RobotConfig().encoder_cpr == 0.0 and RobotConfig().encoder_noise == 0.0
 
-
-def test_battery_voltage_key_and_its_default():
-    config = load_scenario_text("[robot]\nbattery_voltage = 13.5\n[[commands]]\nwait = 1\n", source="v.toml")
-    assert config.robot.battery_voltage == 13.5
-    assert load_scenario_text("[[commands]]\nwait = 1\n", source="v.toml").robot.battery_voltage is None
-    with pytest.raises(ValueError, match=r"v.toml: robot.battery_voltage: must be within \(0, 48\] \(got -2\)"):
-        load_scenario_text("[robot]\nbattery_voltage = -2\n[[commands]]\nwait = 1\n", source="v.toml")

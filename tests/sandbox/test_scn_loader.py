@@ -658,3 +658,11 @@ def test_a_motor_given_by_its_numbers_is_named_custom():
     named = load_scenario_text('[robot.motor]\npreset = "gobilda-5203-435"\nvoltage = 12' + CMD).robot.motor
     assert named.name == "gobilda-5203-435" and named.free_speed_rpm == motor_preset("gobilda-5203-435").free_speed_rpm
     assert load_scenario_text("[robot.motor]" + CMD).robot.motor.name == RobotConfig().motor.name
+
+
+def test_battery_voltage_key_and_its_default():
+    config = load_scenario_text("[robot]\nbattery_voltage = 13.5\n[[commands]]\nwait = 1\n", source="v.toml")
+    assert config.robot.battery_voltage == 13.5
+    assert load_scenario_text("[[commands]]\nwait = 1\n", source="v.toml").robot.battery_voltage is None
+    with pytest.raises(ValueError, match=r"v.toml: robot.battery_voltage: must be within \(0, 48\] \(got -2\)"):
+        load_scenario_text("[robot]\nbattery_voltage = -2\n[[commands]]\nwait = 1\n", source="v.toml")
