@@ -67,7 +67,7 @@ def corners_x_y(pose, robot):
     return [(x + c * px - s * py, y + s * px + c * py) for px, py in local]
 
 
-def deepest_into_walls(sim, robot, field):
+def deepest_overlap(sim, robot, field):
     """Run `sim` to the end, one control tick at a time; the deepest any chassis corner got
     past the wall planes (m; negative if it never reached them)."""
     deepest = -math.inf
@@ -92,7 +92,7 @@ def test_full_speed_into_a_wall_never_passes_it(start, command):
     robot = RobotConfig(start=start)
     field = FieldConfig()
     sim = Simulation(ScenarioConfig(field=field, robot=robot, sim=EVERY_STEP, commands=(command,)))
-    assert -0.002 < deepest_into_walls(sim, robot, field) <= 0.01  # it reached the wall, and went at most 1 cm in
+    assert -0.002 < deepest_overlap(sim, robot, field) <= 0.01  # it reached the wall, and went at most 1 cm in
     assert sim.trajectory().contacts[-1] > 0
 
 
@@ -148,10 +148,10 @@ def test_a_pushed_game_element_moves_and_comes_to_rest():
 
 
 def test_a_static_obstacle_stops_the_robot():
-    wall = Obstacle(shape="circle", x=0.8, y=0.0, radius=0.15)
-    trajectory = run(DriveCommand(forward=1.0, duration=1.5), field=FieldConfig(walls=False, obstacles=(wall,)))
+    post = Obstacle(shape="circle", x=0.8, y=0.0, radius=0.15)
+    trajectory = run(DriveCommand(forward=1.0, duration=1.5), field=FieldConfig(walls=False, obstacles=(post,)))
     front = trajectory.pose[:, 0] + RobotConfig().length / 2
-    assert front.max() <= wall.x - wall.radius + 0.01
+    assert front.max() <= post.x - post.radius + 0.01
     assert trajectory.contacts[-1] > 0
     assert np.array_equal(trajectory.obstacle_poses[-1, 0], [0.8, 0.0, 0.0])
 
@@ -191,7 +191,7 @@ def test_a_fast_robot_is_substepped_and_still_stops_at_the_wall(start):
     # Each step's travel at top speed (a spinning corner is slower here), r * w_free / physics_hz,
     # must stay under 8 mm.
     assert sim.substeps == math.ceil(top_speed(robot) / 240.0 / 0.008) == 4
-    assert -0.002 < deepest_into_walls(sim, robot, field) <= 0.01
+    assert -0.002 < deepest_overlap(sim, robot, field) <= 0.01
 
 
 def test_a_low_physics_rate_is_substepped_and_keeps_the_free_speed():
