@@ -92,7 +92,8 @@ def test_full_speed_into_a_wall_never_passes_it(start, command):
     robot = RobotConfig(start=start)
     field = FieldConfig()
     sim = Simulation(ScenarioConfig(field=field, robot=robot, sim=EVERY_STEP, commands=(command,)))
-    assert -0.002 < deepest_overlap(sim, robot, field) <= 0.01  # it reached the wall, and went at most 1 cm in
+    # It reached the perimeter, and went at most 1 cm in.
+    assert -0.002 < deepest_overlap(sim, robot, field) <= 0.01
     assert sim.trajectory().contacts[-1] > 0
 
 

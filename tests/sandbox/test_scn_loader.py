@@ -256,8 +256,7 @@ def test_other_length_units(unit, per_metre):
 
 def test_set_option_values_parse_as_toml_else_string():
     assert parse_set_option("robot.mass=10") == ("robot.mass", 10)
-    key_and_value = parse_set_option("field.walls=false")
-    assert key_and_value == ("field.walls", False)
+    assert parse_set_option("render.gif=false") == ("render.gif", False)
     assert parse_set_option("commands[0].power=[1, 1, 1, 1]") == ("commands[0].power", [1, 1, 1, 1])
     assert parse_set_option("name=hello world") == ("name", "hello world")
 
