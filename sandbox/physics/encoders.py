@@ -50,6 +50,8 @@ class WheelEncoders:
 
     def read(self, true_angles: Sequence[float]) -> tuple[float, float, float, float]:
         """The four readings (rad) for the wheels' true angles (rad)."""
+        if self._step == 0.0 and self._noise == 0.0:
+            return tuple(true_angles)  # an exact encoder, every control tick: no work
         angles = [float(a) for a in true_angles]
         if self._noise:
             angles = [a + e for a, e in zip(angles, self._rng.normal(0.0, self._noise, 4).tolist())]

@@ -192,7 +192,7 @@ class Drivetrain:
         self._volts = _positive(battery, "battery_voltage") / _positive(robot.motor.voltage, "motor voltage")
         self._drive = [0.0, 0.0, 0.0, 0.0]
         self.wheel_speeds = [0.0, 0.0, 0.0, 0.0]
-        self.wheel_angles = [0.0, 0.0, 0.0, 0.0]
+        self.wheel_angles = (0.0, 0.0, 0.0, 0.0)
         self.ground_torques = (0.0, 0.0, 0.0, 0.0)
         self.slip = [False, False, False, False]
         self.vx = self.vy = self.omega = 0.0
@@ -200,7 +200,7 @@ class Drivetrain:
         self._coasting = not self._brake
         self._space_step = space.step
         self._apply = self.body.apply_force_at_local_point
-        self._unit_forces = tuple(zip(self._fx, self._fy))
+        self._unit_forces = tuple(v for pair in zip(self._fx, self._fy) for v in pair)  # flat: one unpack a step
         self._points = tuple(zip(self._px, self._py))
         self._read()
 
@@ -218,7 +218,8 @@ class Drivetrain:
     def set_powers(self, powers) -> None:
         """Commanded power per wheel (lf, lb, rb, rf), clipped to [-1, 1]."""
         self.powers = [min(1.0, max(-1.0, float(p))) for p in powers]
-        self._drive = [p * self._volts for p in self.powers]
+        volts = self._volts
+        self._drive = self.powers if volts == 1.0 else [p * volts for p in self.powers]
         self._coasting = not self._brake and 0.0 in self.powers
 
     def step(self) -> bool:
@@ -231,11 +232,8 @@ class Drivetrain:
         w0, w1, w2, w3 = self.wheel_speeds
         # pymunk moves the body with its current velocity before applying forces, so the
         # wheels turn at w over this step and the encoders see exactly that.
-        angles = self.wheel_angles
-        angles[0] += w0 * dt
-        angles[1] += w1 * dt
-        angles[2] += w2 * dt
-        angles[3] += w3 * dt
+        a0, a1, a2, a3 = self.wheel_angles
+        self.wheel_angles = (a0 + w0 * dt, a1 + w1 * dt, a2 + w2 * dt, a3 + w3 * dt)
 
         if self._coasting:
             m0, m1, m2, m3 = self._coast_torques()
@@ -270,7 +268,7 @@ class Drivetrain:
         self._slipped = slipped
 
         apply = self._apply
-        (f0x, f0y), (f1x, f1y), (f2x, f2y), (f3x, f3y) = self._unit_forces
+        f0x, f0y, f1x, f1y, f2x, f2y, f3x, f3y = self._unit_forces
         p0, p1, p2, p3 = self._points
         apply((t0 * f0x, t0 * f0y), p0)
         apply((t1 * f1x, t1 * f1y), p1)
