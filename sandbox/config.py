@@ -24,6 +24,10 @@ from kinematics import Pose
 
 INCH = 0.0254
 
+GRAVITY = 9.80665
+"""m/s^2 (standard gravity), pulling every body into the floor; it sets the wheels' normal
+loads and so the traction cap mu * m * g / 4."""
+
 LENGTH_UNITS: dict[str, float] = {"in": INCH, "ft": 12 * INCH, "m": 1.0, "cm": 0.01, "mm": 0.001}
 """Metres per unit for each length unit a scenario may use."""
 

@@ -79,7 +79,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from kinematics import Pose
+import numpy as np
+
+from kinematics import Pose, Transform
 from sandbox.assets import scenarios_dir
 from sandbox.config import (
     ANGLE_UNITS,
@@ -411,17 +413,16 @@ class _Ctx:
 
 
 def _rect_corners(x: float, y: float, heading: float, length: float, width: float) -> list[tuple[float, float]]:
-    c, s = math.cos(heading), math.sin(heading)
-    out = []
-    for ax, ay in ((0.5, 0.5), (-0.5, 0.5), (-0.5, -0.5), (0.5, -0.5)):
-        px, py = ax * length, ay * width
-        out.append((x + c * px - s * py, y + s * px + c * py))
-    return out
+    """A length x width rectangle's corners, in the field frame, for a body at (x, y, heading)."""
+    half = ((0.5, 0.5), (-0.5, 0.5), (-0.5, -0.5), (0.5, -0.5))
+    return _placed(x, y, heading, [(ax * length, ay * width) for ax, ay in half])
 
 
 def _placed(x: float, y: float, heading: float, pts: Iterable[tuple[float, float]]) -> list[tuple[float, float]]:
-    c, s = math.cos(heading), math.sin(heading)
-    return [(x + c * px - s * py, y + s * px + c * py) for px, py in pts]
+    """Points given in a body's own frame, in the field frame (field_from_body @ p)."""
+    field_from_body = Transform.from_pose(x, y, heading)
+    local = np.array(list(pts), dtype=float).reshape(-1, 2)
+    return [(float(px), float(py)) for px, py in field_from_body @ local]
 
 
 def _convex_hull(pts: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:

@@ -56,9 +56,8 @@ import pymunk
 
 from kinematics import MecanumKinematics
 from kinematics.transforms import rotate_field_to_robot
-from sandbox.config import RobotConfig
+from sandbox.config import GRAVITY, RobotConfig
 from sandbox.motor import FLOAT_FRICTION_SMOOTHING, DCMotor
-from sandbox.physics.world import GRAVITY
 
 DEFAULT_WHEEL_INERTIA = 1.0e-3
 """kg m^2: one wheel with its gearbox and rotor, at the wheel shaft."""

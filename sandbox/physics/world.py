@@ -22,12 +22,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
 import pymunk
 
-from sandbox.config import FieldConfig, Obstacle
+from kinematics import Transform
+from sandbox.config import GRAVITY, FieldConfig, Obstacle
 
-GRAVITY = 9.80665
-"""m/s^2, pulling every body into the floor; it sets the normal loads."""
 
 COLLISION_SLOP = 0.0005
 """m of overlap pymunk leaves uncorrected, so resting contacts stay in contact."""
@@ -111,14 +111,13 @@ def _add_obstacle(space: pymunk.Space, obstacle: Obstacle, where: str) -> Obstac
         raise ValueError(f"{where}: shape must be 'box', 'circle' or 'polygon', got {obstacle.shape!r}")
     if obstacle.shape == "circle" and not obstacle.radius > 0:
         raise ValueError(f"{where}: a circle needs radius > 0, got {obstacle.radius!r}")
-    c, s = math.cos(obstacle.heading), math.sin(obstacle.heading)
-
     if not obstacle.movable:
         body = space.static_body
         if obstacle.shape == "circle":
             shape: pymunk.Shape = pymunk.Circle(body, obstacle.radius, (obstacle.x, obstacle.y))
         else:
-            verts = [(obstacle.x + c * px - s * py, obstacle.y + s * px + c * py) for px, py in _local_vertices(obstacle, where)]
+            field_from_obstacle = Transform.from_pose(obstacle.x, obstacle.y, obstacle.heading)
+            verts = [tuple(v) for v in (field_from_obstacle @ np.array(_local_vertices(obstacle, where))).tolist()]
             shape = pymunk.Poly(body, verts)
         shape.friction = OBSTACLE_FRICTION
         shape.elasticity = 0.0

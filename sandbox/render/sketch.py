@@ -19,7 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sandbox.config import CameraConfig, RobotConfig
+from kinematics import Pose
+from kinematics.transforms import robot_from_camera
+from sandbox.config import GRAVITY, CameraConfig, RobotConfig
 
 ROLLER_SIGNS = np.array([-1.0, 1.0, -1.0, 1.0])
 """s_i for lf, lb, rb, rf: traction direction (1, s_i)/sqrt(2) in the robot frame."""
@@ -94,18 +96,16 @@ class RobotSketch:
         add("axes", [(0.0, 0.0), (axis_length, 0.0), (0.0, axis_length)])
 
         if camera is not None:
-            c, s = math.cos(camera.heading), math.sin(camera.heading)
-            robot_from_camera = np.array([[c, -s], [s, c]])
-            origin = np.array([camera.x, camera.y])
+            mount = robot_from_camera(Pose(camera.x, camera.y, camera.heading))
             # Short, so the camera frame reads as a small frame at the mount, not a second robot frame.
             cam_axis = 0.45 * axis_length
-            add("camera_axes", origin + np.array([(0.0, 0.0), (cam_axis, 0.0), (0.0, cam_axis)]) @ robot_from_camera.T)
+            add("camera_axes", mount @ np.array([(0.0, 0.0), (cam_axis, 0.0), (0.0, cam_axis)]))
             angles = np.linspace(-camera.fov / 2.0, camera.fov / 2.0, WEDGE_STEPS)
-            arc = camera.range * np.stack([np.cos(angles), np.sin(angles)], axis=1)
-            add("camera_wedge", origin + np.concatenate([np.zeros((1, 2)), arc]) @ robot_from_camera.T)
+            arc = camera.range * np.stack([np.cos(angles), np.sin(angles)], axis=1)  # in the camera frame
+            add("camera_wedge", mount @ np.concatenate([np.zeros((1, 2)), arc]))
 
         # The traction cap mu * m * g / 4 draws as an arrow 60 % of the robot's length.
-        cap = max(robot.friction * robot.mass * 9.81 / 4.0, 1e-9)
+        cap = max(robot.friction * robot.mass * GRAVITY / 4.0, 1e-9)
         return cls(
             points=np.concatenate(blocks),
             chassis=slices["chassis"],

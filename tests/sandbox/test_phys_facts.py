@@ -12,7 +12,7 @@ from sandbox.config import (
 )
 from sandbox.motor import DCMotor
 from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA
-from sandbox.physics.world import GRAVITY
+from sandbox.config import GRAVITY
 from sandbox.simulation import Simulation
 
 OPEN = FieldConfig(walls=False)

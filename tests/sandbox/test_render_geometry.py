@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from test_render_support import lecture_config, make_trajectory
 
-from sandbox.config import RobotConfig
+from sandbox.config import GRAVITY, RobotConfig
 from sandbox.render import Renderer, style
 from sandbox.render.hud import fixed, number
 from sandbox.render.sketch import RobotSketch, traction_directions
@@ -31,7 +31,7 @@ def test_contact_rollers_run_along_each_wheels_traction_direction():
 def test_force_arrows_point_along_traction_and_scale_with_the_force():
     robot = RobotConfig()
     sketch = RobotSketch.from_config(robot, None)
-    cap = robot.friction * robot.mass * 9.81 / 4  # the traction limit draws 60 % of the robot's length
+    cap = robot.friction * robot.mass * GRAVITY / 4  # the traction limit draws 60 % of the robot's length
     tips = sketch.force_tips(np.array([cap, -cap, 0.5 * cap, 0.0]))
     arrows = tips - np.asarray(robot.wheel_positions)
     reach = 0.6 * robot.length / math.sqrt(2)
