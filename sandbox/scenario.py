@@ -24,7 +24,7 @@ The schema (every length and angle in the file's `[units]`; defaults in brackets
     name ["<file stem>"]  description [""]  duration [end of the timeline, s; at least one physics step]
     seed [0]
     [units]   length = "in" | "ft" | "m" | "cm" | "mm" ["in"];  angle = "deg" | "rad" ["deg"]
-    [sim]     physics_hz [240]  control_hz [50]   (control_hz <= physics_hz)
+    [sim]     physics_hz [240]  control_hz [50, or physics_hz if lower]   (control_hz <= physics_hz)
     [field]   size [144 in]  walls [true]
     [[field.obstacles]]  shape = "box" | "circle" | "polygon" ["box"], x, y, heading [0],
               width + height (box) | radius (circle) | points = [[x, y], ...] (polygon),
@@ -572,6 +572,7 @@ class _Loader:
         # What [field] read cleanly, for the checks that need it even when the rest did not.
         self.field_size: float | None = FieldConfig().size
         self.good_obstacles: list[tuple[str, Obstacle]] = []
+        self.good_snapshots: tuple[Any, ...] | None = None
         self.obstacle_names: list[str] = []
 
     # unit helpers that pass None through (a failed read)
@@ -615,8 +616,8 @@ class _Loader:
                 "duration",
                 f"must be at least one physics step, 1/physics_hz = {1 / sim.physics_hz:.3g} s (got {show(data['duration'])})",
             )
-        if render is not None and end_known:
-            self.check_snapshots(render, end_time)
+        if self.good_snapshots is not None and end_known:
+            self.check_snapshots(self.good_snapshots, end_time)
 
         # The geometry checks run on whatever read cleanly, so one bad obstacle does not
         # hide another's overlap with the robot.
@@ -669,7 +670,9 @@ class _Loader:
         ctx.keys(t, "sim", ("physics_hz", "control_hz"))
         d = SimConfig()
         physics = ctx.number(t, "sim", "physics_hz", d.physics_hz, gt=0, le=100_000)
-        control = ctx.number(t, "sim", "control_hz", d.control_hz, gt=0, le=100_000)
+        # Unset, the control rate is 50 Hz, or the physics rate if that is lower.
+        default_control = d.control_hz if physics is None else min(d.control_hz, physics)
+        control = ctx.number(t, "sim", "control_hz", default_control, gt=0, le=100_000)
         if physics is None or control is None:
             return None
         if control > physics:
@@ -1129,6 +1132,7 @@ class _Loader:
         gif = ctx.boolean(t, "render", "gif", d.gif)
         layers = read_layers(ctx, t.get("layers", _MISSING), "render.layers", d.layers)
         snapshots = self.read_snapshots(t.get("snapshots", _MISSING), d.snapshots)
+        self.good_snapshots = snapshots  # checked against the run's length even if [render] fails
         if None in (width, fps, gif, layers, snapshots):
             return None
         return RenderConfig(width=width, fps=fps, layers=layers, snapshots=snapshots, gif=gif)
@@ -1157,9 +1161,9 @@ class _Loader:
                 out.append(s)
         return tuple(out) if out is not None else None
 
-    def check_snapshots(self, render: RenderConfig, end_time: float) -> None:
+    def check_snapshots(self, snapshots: Sequence[Any], end_time: float) -> None:
         """Snapshot times must fall in the run, 0 to `end_time` s (the longest it can last)."""
-        for i, when in enumerate(render.snapshots):
+        for i, when in enumerate(snapshots):
             if when != "end" and when > end_time + 1e-9:
                 self.ctx.error(
                     _join("render.snapshots", i), f"must be within the run, 0 to {_fmt(end_time)} s (got {_fmt(when)})"

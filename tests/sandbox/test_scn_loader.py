@@ -666,3 +666,20 @@ def test_battery_voltage_key_and_its_default():
     assert load_scenario_text("[[commands]]\nwait = 1\n", source="v.toml").robot.battery_voltage is None
     with pytest.raises(ValueError, match=r"v.toml: robot.battery_voltage: must be within \(0, 48\] \(got -2\)"):
         load_scenario_text("[robot]\nbattery_voltage = -2\n[[commands]]\nwait = 1\n", source="v.toml")
+
+
+def test_an_unset_control_rate_follows_a_low_physics_rate():
+    config = load_scenario_text("[sim]\nphysics_hz = 30\n[[commands]]\nwait = 1\n", source="low.toml")
+    assert (config.sim.physics_hz, config.sim.control_hz) == (30.0, 30.0)
+    config = load_scenario_text("[sim]\nphysics_hz = 120\n[[commands]]\nwait = 1\n", source="low.toml")
+    assert config.sim.control_hz == 50.0
+
+
+def test_a_snapshot_after_the_end_is_reported_beside_other_render_errors():
+    with pytest.raises(ScenarioError) as caught:
+        load_scenario_text("duration = 2\n[render]\nwidth = 721\nsnapshots = [0.5, 7]\n[[commands]]\nwait = 1\n",
+                           source="b.toml")
+    assert str(caught.value).splitlines() == [
+        "b.toml: render.width: must be an even number of pixels >= 160 (got 721)",
+        "b.toml: render.snapshots[1]: must be within the run, 0 to 2 s (got 7)",
+    ]
