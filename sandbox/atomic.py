@@ -41,10 +41,18 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     ('hello', ['a.txt'])
     >>> oct((d / "a.txt").stat().st_mode & 0o777) == oct(0o666 & ~_umask())
     True
+    >>> with atomic_path(d / "a.txt" / "b.txt") as tmp:   # a file cannot hold a file
+    ...     pass
+    Traceback (most recent call last):
+    ...
+    FileExistsError: [Errno 17] File exists: '.../a.txt/b.txt'
     """
     final = Path(final)
-    final.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(prefix=f".{final.stem}.", suffix=f".partial{final.suffix}", dir=final.parent)
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(prefix=f".{final.stem}.", suffix=f".partial{final.suffix}", dir=final.parent)
+    except OSError as err:
+        raise _about(err, final) from None
     os.close(fd)
     tmp = Path(name)
     try:
@@ -53,7 +61,10 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
         # or a web server to read, so give them the mode open() would have.
         if tmp.exists():
             os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, final)
+        try:
+            os.replace(tmp, final)
+        except OSError as err:
+            raise _about(err, final) from None
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
@@ -62,6 +73,12 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
 
 def _umask() -> int:
     return _UMASK
+
+
+def _about(err: OSError, final: Path) -> OSError:
+    """The same error, naming the output the caller asked for (not a folder on its way, nor
+    the temporary file) as its filename."""
+    return type(err)(err.errno, err.strerror, str(final))
 
 
 def write_text_atomic(final: str | os.PathLike[str], text: str) -> Path:

@@ -300,3 +300,10 @@ def test_an_out_that_cannot_be_created_is_a_usage_error_without_traceback(tmp_pa
     assert main(["run", LECTURE, "--out", str(out), "--no-video"]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"sandbox: cannot write {out}") and "Traceback" not in err
+
+
+def test_an_output_name_taken_by_a_folder_names_that_output(tmp_path, capsys):
+    (tmp_path / "trajectory.csv").mkdir()
+    assert main(["run", LECTURE, "--out", str(tmp_path), "--no-video"]) == 2
+    assert capsys.readouterr().err.strip() == f"sandbox: cannot write {tmp_path / 'trajectory.csv'}: Is a directory"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["trajectory.csv"]  # no temporary file left
