@@ -216,7 +216,14 @@ class Drivetrain:
 
     def set_powers(self, powers) -> None:
         """Commanded power per wheel (lf, lb, rb, rf), clipped to [-1, 1]."""
-        self.powers = [min(1.0, max(-1.0, float(p))) for p in powers]
+        # Clipped like a motor controller does; unrolled, as it runs every control tick.
+        p0, p1, p2, p3 = powers
+        self.powers = [
+            float(p0) if -1.0 <= p0 <= 1.0 else (1.0 if p0 > 1.0 else -1.0),
+            float(p1) if -1.0 <= p1 <= 1.0 else (1.0 if p1 > 1.0 else -1.0),
+            float(p2) if -1.0 <= p2 <= 1.0 else (1.0 if p2 > 1.0 else -1.0),
+            float(p3) if -1.0 <= p3 <= 1.0 else (1.0 if p3 > 1.0 else -1.0),
+        ]
         volts = self._volts
         self._drive = self.powers if volts == 1.0 else [p * volts for p in self.powers]
         self._coasting = not self._brake and 0.0 in self.powers
