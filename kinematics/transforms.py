@@ -30,8 +30,10 @@ __all__ = [
     "field_from_camera",
     "field_to_camera",
     "field_to_robot",
+    "field_to_robot_many",
     "homogeneous",
     "robot_from_camera",
+    "robot_to_camera",
     "robot_to_field",
     "rotate_field_to_robot",
     "rotate_robot_to_field",
@@ -304,7 +306,48 @@ def field_to_robot(pose: Any, points_field: Any) -> np.ndarray:
     array([-12.,  72.])
     """
     x, y, theta = _pose_parts(pose, "pose")
-    return Transform(x, y, theta).inverse().apply(_validate.points(points_field, "points_field"))
+    p = _validate.points(points_field, "points_field")
+    c, s = cos_sin(theta)
+    return _unrotate(c, s, p[..., 0] - x, p[..., 1] - y)
+
+
+def _unrotate(c: Any, s: Any, dx: Any, dy: Any) -> np.ndarray:
+    # R(theta)^T (dx, dy): the one formula every field-to-robot conversion here uses, so a
+    # run converted at once (`field_to_robot_many`) matches one pose at a time to the bit.
+    return np.stack([c * dx + s * dy, c * dy - s * dx], axis=-1)
+
+
+def field_to_robot_many(poses: Any, points_field: Any) -> np.ndarray:
+    """:func:`field_to_robot` for a whole run of poses at once.
+
+    Parameters
+    ----------
+    poses : array_like, shape (N, 3)
+        Robot poses (x, y, theta) in the field frame, one per row.
+    points_field : array_like, shape (P, 2)
+        Field points.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, P, 2)
+        Row k holds every point in the robot frame of pose k, exactly as
+        ``field_to_robot(poses[k], points_field)`` gives it.
+
+    >>> field_to_robot_many([(24, 36, 0), (24, 36, math.radians(90))], [[-48, 24]])
+    array([[[-72., -12.]],
+    <BLANKLINE>
+           [[-12.,  72.]]])
+    """
+    q = _validate.float_array(poses, "poses")
+    if q.ndim != 2 or q.shape[1] != 3:
+        raise ValueError(f"poses must have shape (N, 3), got shape {q.shape}")
+    p = _validate.float_array(points_field, "points_field")
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise ValueError(f"points_field must have shape (P, 2), got shape {p.shape}")
+    # cos_sin per row (not np.cos) keeps the quarter-turn snapping and libm's values.
+    cs = np.array([cos_sin(theta) for theta in q[:, 2].tolist()], dtype=float).reshape(-1, 2)
+    c, s = cs[:, 0, np.newaxis], cs[:, 1, np.newaxis]
+    return _unrotate(c, s, p[np.newaxis, :, 0] - q[:, 0, np.newaxis], p[np.newaxis, :, 1] - q[:, 1, np.newaxis])
 
 
 def robot_to_field(pose: Any, points_robot: Any) -> np.ndarray:
@@ -376,5 +419,19 @@ def field_to_camera(pose: Any, mount_pose: Any, points_field: Any) -> np.ndarray
     >>> field_to_camera((0, 0, 0), (0, 0, math.radians(90)), [1, 0])
     array([ 0., -1.])
     """
-    camera_from_field = field_from_camera(pose, mount_pose).inverse()
-    return camera_from_field.apply(_validate.points(points_field, "points_field"))
+    return robot_to_camera(mount_pose, field_to_robot(pose, points_field))
+
+
+def robot_to_camera(mount_pose: Any, points_robot: Any) -> np.ndarray:
+    """Robot-frame points in the frame of a camera mounted at ``mount_pose``; any shape
+    (..., 2), so a whole run of :func:`field_to_robot_many` converts at once.
+
+    >>> robot_to_camera((0.2, 0.0, math.radians(90)), [1.2, 0.0])
+    array([ 0., -1.])
+    """
+    x, y, yaw = _pose_parts(mount_pose, "mount_pose")
+    p = _validate.float_array(points_robot, "points_robot")
+    if p.shape[-1:] != (2,):
+        raise ValueError(f"points_robot must have shape (..., 2), got shape {p.shape}")
+    c, s = cos_sin(yaw)
+    return _unrotate(c, s, p[..., 0] - x, p[..., 1] - y)

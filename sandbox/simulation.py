@@ -22,8 +22,11 @@ finish early), at the tick the last command finishes.
 What each row holds: see `sandbox.trajectory`. Wheel speeds are the wheels' own speeds;
 `wheel_angles` are what the encoders report of the wheels' angles
 (`sandbox.physics.encoders`: exact by default, or whole counts with optional noise), and
-odometry (`kinematics.odometry.MecanumOdometry`, "exp") reads those every tick. Wheel forces are the last physics step's, and
-slip is set if the traction cap bound on any physics step since the previous row.
+odometry (`kinematics.odometry.MecanumOdometry`, "exp") reads those every tick. Every
+tick's tracked points go into the robot (and camera) frame through
+`kinematics.transforms.field_to_robot_many` when the trajectory is built. Wheel forces
+are the last physics step's, and slip is set if the traction cap bound on any physics
+step since the previous row.
 
 Same config, same arrays, bit for bit: the step is fixed, the order of every operation is
 fixed, and the only randomness (encoder noise, when asked for) comes from a generator
@@ -39,7 +42,7 @@ import numpy as np
 
 from kinematics import Pose
 from kinematics.odometry import MecanumOdometry
-from kinematics.transforms import field_to_camera, field_to_robot
+from kinematics.transforms import field_to_robot_many, robot_to_camera
 from sandbox.config import GotoCommand, ScenarioConfig
 from sandbox.control import Controller
 from sandbox.physics.encoders import WheelEncoders
@@ -112,7 +115,7 @@ class Simulation:
             name: []
             for name in (
                 "t", "pose", "twist", "wheel_speeds", "powers", "wheel_forces", "slip", "odometry",
-                "contacts", "obstacle_poses", "points_robot", "wheel_angles", "points_camera", "points_in_view",
+                "contacts", "obstacle_poses", "wheel_angles",
             )
         }
         pose = self._true_pose()
@@ -205,17 +208,6 @@ class Simulation:
         rows["contacts"].append(self._contacts())
         if self.world.obstacles:
             rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.obstacles))
-        if len(self._points_field):
-            rows["points_robot"].append(field_to_robot(pose, self._points_field))
-            if self._camera_mount is not None:
-                camera = self.config.robot.camera
-                p_camera = field_to_camera(pose, self._camera_mount, self._points_field)
-                distance = np.hypot(p_camera[:, 0], p_camera[:, 1])
-                bearing = np.arctan2(p_camera[:, 1], p_camera[:, 0])
-                rows["points_camera"].append(p_camera)
-                rows["points_in_view"].append(
-                    (p_camera[:, 0] > 0) & (np.abs(bearing) <= camera.fov / 2.0) & (distance <= camera.range)
-                )
 
     def _contacts(self) -> int:
         count = [0]
@@ -248,22 +240,23 @@ class Simulation:
         self._fold_odometry()
         rows = self._rows
         n = len(rows["t"])
-        p = len(self._points_field)
         k = len(self.world.obstacles)
-        camera = self._camera_mount is not None
-        if p:
-            points_robot = np.array(rows["points_robot"], dtype=float)
-        else:
-            points_robot = np.zeros((n, 0, 2))
-        if camera:
-            points_camera = np.array(rows["points_camera"], dtype=float) if p else np.zeros((n, 0, 2))
-            points_in_view = np.array(rows["points_in_view"], dtype=bool) if p else np.zeros((n, 0), dtype=bool)
-        else:
-            points_camera = points_in_view = None
+        pose = _stack(rows["pose"], n, 3)
+        # Nothing in the run depends on where the tracked points sit in the robot or camera
+        # frame, so every row converts at once from the recorded poses, through the same
+        # kinematics transform (and to the same bits) as one tick at a time would.
+        points_robot = field_to_robot_many(pose, self._points_field)
+        points_camera = points_in_view = None
+        camera = self.config.robot.camera
+        if self._camera_mount is not None:
+            points_camera = robot_to_camera(self._camera_mount, points_robot)
+            distance = np.hypot(points_camera[..., 0], points_camera[..., 1])
+            bearing = np.arctan2(points_camera[..., 1], points_camera[..., 0])
+            points_in_view = (points_camera[..., 0] > 0) & (np.abs(bearing) <= camera.fov / 2.0) & (distance <= camera.range)
         return Trajectory(
             config=self.config,
             t=np.array(rows["t"], dtype=float),
-            pose=_stack(rows["pose"], n, 3),
+            pose=pose,
             twist=_stack(rows["twist"], n, 3),
             wheel_speeds=_stack(rows["wheel_speeds"], n, 4),
             powers=_stack(rows["powers"], n, 4),
@@ -272,7 +265,7 @@ class Simulation:
             odometry=_stack(rows["odometry"], n, 3),
             contacts=np.array(rows["contacts"], dtype=int).reshape(n),
             obstacle_poses=np.array(rows["obstacle_poses"], dtype=float).reshape(n, k, 3) if k else np.zeros((n, 0, 3)),
-            points_robot=points_robot.reshape(n, p, 2),
+            points_robot=points_robot,
             points_camera=points_camera,
             points_in_view=points_in_view,
             wheel_angles=_stack(rows["wheel_angles"], n, 4),

@@ -312,3 +312,26 @@ def test_float_rotations_agree_with_the_transform_and_invert_each_other():
         got = rotate_field_to_robot(theta, x, y)
         np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
         np.testing.assert_allclose(rotate_robot_to_field(theta, *got), (x, y), rtol=0, atol=1e-12)
+
+
+def test_a_run_of_poses_converts_exactly_as_one_pose_at_a_time():
+    from kinematics.transforms import field_to_camera, field_to_robot_many, robot_to_camera
+
+    rng = np.random.default_rng(42)
+    poses = np.column_stack([rng.uniform(-2, 2, 40), rng.uniform(-2, 2, 40), rng.uniform(-7, 7, 40)])
+    poses[:4, 2] = [0.0, math.pi / 2, -math.pi, 3 * math.pi / 2]  # the snapped quarter turns too
+    points = rng.uniform(-2, 2, size=(5, 2))
+    many = field_to_robot_many(poses, points)
+    assert many.shape == (40, 5, 2)
+    mount = (0.2, -0.05, math.radians(30))
+    cameras = robot_to_camera(mount, many)
+    for k, pose in enumerate(poses):
+        assert np.array_equal(many[k], field_to_robot(pose, points))
+        assert np.array_equal(cameras[k], field_to_camera(pose, mount, points))
+
+
+def test_a_run_of_poses_must_be_n_by_3():
+    from kinematics.transforms import field_to_robot_many
+
+    with pytest.raises(ValueError, match=r"poses must have shape \(N, 3\), got shape \(3,\)"):
+        field_to_robot_many([0.0, 0.0, 0.0], [[1.0, 2.0]])
