@@ -42,6 +42,19 @@ LAYERS = ("field", "robot", "axes", "camera", "points", "vectors", "forces", "tr
 order so that nothing important is hidden (the HUD panel last)."""
 
 
+def whole_steps(seconds: float, hz: float) -> int:
+    """The whole number of steps at `hz` nearest `seconds`, halves rounded up.
+
+    Used for every time-to-steps conversion (command lengths, tick times, the run's end),
+    so they all agree; Python's round() would send halves to even and make a 0.25 s
+    command at 50 Hz last 12 ticks while the run around it counts 13.
+
+    >>> whole_steps(0.25, 50), whole_steps(0.75, 50), whole_steps(1.0, 240)
+    (13, 38, 240)
+    """
+    return int(math.floor(seconds * hz + 0.5))
+
+
 @dataclass(frozen=True, slots=True)
 class Units:
     """The units a scenario is written in, and everything written back for a person."""

@@ -21,9 +21,10 @@ Commands (from `sandbox.config`):
   goto shows the drive, not a localiser.
 - `wait`: zero power, so the robot brakes or floats as `zero_power` says.
 
-Durations count in control ticks, round(duration * control_hz), so a timeline lands on
-the same ticks every run. Everything per tick is plain floats: it runs at 50 Hz in a loop
-the benchmark measures.
+Commands switch on control ticks: each ends at the tick nearest its nominal end (counted
+from the timeline's start, so rounding never piles up), and a timeline lands on the same
+ticks every run. Everything per tick is plain floats: it runs at 50 Hz in a loop the
+benchmark measures.
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ import math
 
 from kinematics import MecanumKinematics
 from kinematics.transforms import rotate_field_to_robot, wrap_angle
-from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, ScenarioConfig, WaitCommand
+from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, ScenarioConfig, WaitCommand, whole_steps
 
 K_P = 4.0
 """1/s: commanded speed per unit position (or heading) error for `goto`."""
@@ -63,12 +64,13 @@ class Controller:
         The motors' free speed at the wheel, rad/s.
     """
 
-    __slots__ = ("commands", "control_hz", "_mix", "_index", "_start_tick", "_ticks", "_free_twist", "powers")
+    __slots__ = ("commands", "control_hz", "_mix", "_index", "_start_time", "_end_tick", "_lengths", "_free_twist",
+                 "powers")
 
     def __init__(self, config: ScenarioConfig, kinematics: MecanumKinematics, free_speed: float):
         self.control_hz = float(config.sim.control_hz)
         self.commands: tuple[Command, ...] = tuple(config.commands)
-        self._ticks = [self._check(c, k, config.source) for k, c in enumerate(self.commands)]
+        self._lengths = [self._check(c, k, config.source) for k, c in enumerate(self.commands)]
         r, lever = kinematics.wheel_radius, kinematics.lever_arm
         # Normalised mixing: powers = mix @ (forward, strafe, turn), the rows of H_ik scaled
         # by the free twist (r w_free, r w_free, r w_free / (l + b)) and divided by w_free.
@@ -78,10 +80,14 @@ class Controller:
             tuple(float(h_ik[i, j]) * self._free_twist[j] / free_speed for j in range(3)) for i in range(4)
         )
         self._index = 0
-        self._start_tick = 0
+        # Each command ends at the tick nearest its nominal end (start + duration or
+        # timeout), counted from the nominal start, so ticks never pile up rounding along a
+        # timeline; a goto that arrives early restarts the clock at its tick.
+        self._start_time = 0.0
+        self._end_tick = whole_steps(self._lengths[0], self.control_hz) if self._lengths else 0
         self.powers = (0.0, 0.0, 0.0, 0.0)
 
-    def _check(self, command: Command, k: int, source: str) -> int:
+    def _check(self, command: Command, k: int, source: str) -> float:
         where = f"{source}: commands[{k}]"
         if isinstance(command, GotoCommand):
             for name in ("x", "y", "heading"):
@@ -89,7 +95,7 @@ class Controller:
             for name in ("timeout", "position_tolerance", "heading_tolerance"):
                 if not _finite(getattr(command, name), f"{where}.{name}") > 0:
                     raise ValueError(f"{where}.{name} must be > 0, got {getattr(command, name)!r}")
-            return int(round(command.timeout * self.control_hz))
+            return float(command.timeout)
         if isinstance(command, PowerCommand):
             if len(command.powers) != 4:
                 raise ValueError(f"{where}.powers must hold 4 values (lf, lb, rb, rf), got {command.powers!r}")
@@ -104,7 +110,7 @@ class Controller:
             raise ValueError(f"{where} is not a power, drive, goto or wait command: {command!r}")
         if _finite(command.duration, f"{where}.duration") < 0:
             raise ValueError(f"{where}.duration must be >= 0 s, got {command.duration!r}")
-        return int(round(command.duration * self.control_hz))
+        return float(command.duration)
 
     @property
     def finished(self) -> bool:
@@ -124,11 +130,15 @@ class Controller:
         """
         while not self.finished:
             command = self.commands[self._index]
-            elapsed = tick - self._start_tick
             error = self._error(command, pose) if isinstance(command, GotoCommand) else None
-            if elapsed >= self._ticks[self._index] or (error is not None and self._arrived(command, error, twist)):
+            timed_out = tick >= self._end_tick
+            if timed_out or (error is not None and self._arrived(command, error, twist)):
+                self._start_time = (
+                    self._start_time + self._lengths[self._index] if timed_out else tick / self.control_hz
+                )
                 self._index += 1
-                self._start_tick = tick
+                if not self.finished:
+                    self._end_tick = whole_steps(self._start_time + self._lengths[self._index], self.control_hz)
                 continue
             self.powers = self._powers(command, pose, twist, error)
             return self.powers

@@ -43,7 +43,7 @@ import numpy as np
 from kinematics import Pose
 from kinematics.odometry import MecanumOdometry
 from kinematics.transforms import field_to_robot_many, robot_to_camera
-from sandbox.config import GotoCommand, ScenarioConfig
+from sandbox.config import GotoCommand, ScenarioConfig, whole_steps
 from sandbox.control import Controller
 from sandbox.physics.encoders import WheelEncoders
 from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain, physics_substeps
@@ -106,7 +106,7 @@ class Simulation:
         end = config.duration
         if end is None and not any(isinstance(c, GotoCommand) for c in config.commands):
             end = config.timeline_end
-        self._end_steps = None if end is None else int(math.floor(end * self.physics_hz + 0.5))
+        self._end_steps = None if end is None else whole_steps(end, self.physics_hz)
         self._steps = 0
         self._tick = 0
         self._slip_since_row = [False, False, False, False]
@@ -144,6 +144,7 @@ class Simulation:
     # -- running -------------------------------------------------------------------------
 
     def _tick_step(self, tick: int) -> int:
+        # tick * physics / control, not (tick / control) * physics: exact for whole rates.
         return int(math.floor(tick * self.physics_hz / self.control_hz + 0.5))
 
     def _finished_now(self) -> bool:

@@ -148,3 +148,14 @@ def test_step_by_step_matches_run():
     whole = Simulation(cfg).run()
     assert np.array_equal(sim.trajectory().pose, whole.pose)
     assert times[-1] == pytest.approx(0.8)
+
+
+def test_commands_switch_at_the_tick_nearest_their_nominal_end_without_piling_up():
+    # Four 0.25 s commands at 50 Hz: 12.5 ticks each. Counted from the timeline's start
+    # they end at ticks 13, 25, 38 and 50 (0.25, 0.5, 0.75, 1.0 s, halves rounded up),
+    # not at 13, 26, 39, 52 as four separately rounded lengths would.
+    commands = tuple(PowerCommand(powers=(p, p, p, p), duration=0.25) for p in (0.1, 0.2, 0.3, 0.4))
+    trajectory = run(*commands, sim=SimConfig(physics_hz=250.0, control_hz=50.0))
+    firsts = [int(np.argmax(trajectory.powers[:, 0] == p)) for p in (0.1, 0.2, 0.3, 0.4)]
+    assert firsts == [0, 13, 25, 38]
+    assert trajectory.t[-1] == pytest.approx(1.0)
