@@ -31,6 +31,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from kinematics import MecanumKinematics
 from kinematics.transforms import rotate_field_to_robot, wrap_angle
 from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, ScenarioConfig, WaitCommand, whole_steps
@@ -46,7 +48,7 @@ SETTLE_TIME = 0.25
 
 
 def _finite(value, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) or not math.isfinite(value):
         raise ValueError(f"{where} must be a finite number, got {value!r}")
     return float(value)
 

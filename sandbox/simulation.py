@@ -52,7 +52,7 @@ from sandbox.trajectory import Trajectory
 
 
 def _rate(value, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) or not math.isfinite(value) or value <= 0:
         raise ValueError(f"{where} must be a positive number of Hz, got {value!r}")
     return float(value)
 

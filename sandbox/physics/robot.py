@@ -77,7 +77,7 @@ _ACTIVE_SET_PASSES = 8
 
 
 def _positive(value: float, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) or not math.isfinite(value) or value <= 0:
         raise ValueError(f"robot {what} must be a positive number, got {value!r}")
     return float(value)
 
@@ -95,7 +95,9 @@ def physics_substeps(robot: RobotConfig, physics_hz: float, wheel_inertia: float
     >>> physics_substeps(RobotConfig(), 240.0), physics_substeps(RobotConfig(), 60.0)
     (1, 4)
     """
-    top_speed = robot.wheel_radius * robot.motor.free_speed
+    battery = robot.motor.voltage if robot.battery_voltage is None else robot.battery_voltage
+    # A battery above the motor's rated voltage drives it past its rated free speed.
+    top_speed = robot.wheel_radius * robot.motor.free_speed * max(1.0, battery / robot.motor.voltage)
     lever_arm = robot.half_track + robot.half_wheelbase
     corner_speed = math.hypot(robot.length / 2.0, robot.width / 2.0) * top_speed / lever_arm
     by_travel = math.ceil(max(top_speed, corner_speed) / physics_hz / MAX_STEP_TRAVEL)
@@ -118,7 +120,7 @@ class Drivetrain:
         "_friction", "_brake", "_inv_j",
         "powers", "_drive", "_volts", "wheel_speeds", "wheel_angles", "ground_torques", "slip",
         "vx", "vy", "omega", "_slipped", "_coasting", "_space_step", "_apply", "_unit_forces", "_points",
-        "_force_per_torque", "_h_flat", "_ainv_flat", "_block_inverses",
+        "_force_per_torque", "_h_flat", "_ainv_flat", "_block_inverses", "_inv_dt", "_dt_over_j",
     )
 
     def __init__(self, robot: RobotConfig, space: pymunk.Space, dt: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
@@ -182,6 +184,8 @@ class Drivetrain:
         self._friction = self.motor.friction_torque
         self._brake = robot.zero_power == "brake"
         self._inv_j = 1.0 / self.inertia
+        self._inv_dt = 1.0 / self.dt
+        self._dt_over_j = self.dt / self.inertia
         self._force_per_torque = math.sqrt(2.0) / r
 
         self.powers = [0.0, 0.0, 0.0, 0.0]
@@ -218,6 +222,8 @@ class Drivetrain:
         """Commanded power per wheel (lf, lb, rb, rf), clipped to [-1, 1]."""
         # Clipped like a motor controller does; unrolled, as it runs every control tick.
         p0, p1, p2, p3 = powers
+        if p0 != p0 or p1 != p1 or p2 != p2 or p3 != p3:  # NaN is the only value unequal to itself
+            raise ValueError(f"motor powers must be numbers, got {tuple(powers)!r}")
         self.powers = [
             float(p0) if -1.0 <= p0 <= 1.0 else (1.0 if p0 > 1.0 else -1.0),
             float(p1) if -1.0 <= p1 <= 1.0 else (1.0 if p1 > 1.0 else -1.0),
@@ -255,7 +261,7 @@ class Drivetrain:
         om = self.omega
         vx, vy = rotate_field_to_robot(om * dt, self.vx, self.vy)
         h00, h01, h02, h10, h11, h12, h20, h21, h22, h30, h31, h32 = self._h_flat
-        inv_dt, inv_j = 1.0 / dt, self._inv_j
+        inv_dt, inv_j = self._inv_dt, self._inv_j
         r0 = (w0 - (h00 * vx + h01 * vy + h02 * om)) * inv_dt + m0 * inv_j
         r1 = (w1 - (h10 * vx + h11 * vy + h12 * om)) * inv_dt + m1 * inv_j
         r2 = (w2 - (h20 * vx + h21 * vy + h22 * om)) * inv_dt + m2 * inv_j
@@ -286,7 +292,7 @@ class Drivetrain:
         vx, vy = body.velocity
         self.vx, self.vy = rotate_field_to_robot(body.angle, vx, vy)
         self.omega = body.angular_velocity
-        k = dt * inv_j
+        k = self._dt_over_j
         self.wheel_speeds = [w0 + k * (m0 - t0), w1 + k * (m1 - t1), w2 + k * (m2 - t2), w3 + k * (m3 - t3)]
         self.ground_torques = (t0, t1, t2, t3)
         return slipped

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from kinematics.transforms import wrap_angle
 from sandbox.config import WHEEL_NAMES, ScenarioConfig, Units
 from sandbox.render import draw, style
 from sandbox.render.sampling import FrameState
@@ -119,7 +120,7 @@ def readout(units: Units, pose, twist, wheel_speeds, field_from_robot) -> Readou
     x, y, theta = (float(v) for v in pose)
     vx, vy, omega = (float(v) for v in twist)
     # The trajectory keeps the heading unwrapped; a person reads it in (-180, 180].
-    heading = units.angle_from_si(math.remainder(theta, 2.0 * math.pi))
+    heading = units.angle_from_si(wrap_angle(theta))
     m = np.asarray(field_from_robot, dtype=float)
 
     def length(v: float) -> str:

@@ -225,3 +225,18 @@ def test_full_power_settles_at_the_free_speed_scaled_by_the_battery(battery):
     expected = top_speed(robot) * battery / robot.motor.voltage
     assert trajectory.twist[-1, 0] == pytest.approx(expected, rel=0.005)
     assert trajectory.powers[-2, 0] == 1.0  # the commanded power is still full, not scaled
+
+
+def test_a_battery_above_the_rated_voltage_counts_in_the_substeps():
+    # At 24 V the 312 rpm strafer runs at twice its rated free speed: 13 mm a step at 240 Hz.
+    robot = replace(RobotConfig(), battery_voltage=24.0)
+    sim = Simulation(ScenarioConfig(robot=robot, commands=(WaitCommand(0.1),)))
+    assert sim.substeps == math.ceil(2 * top_speed(robot) / 240.0 / 0.008) == 2
+
+
+def test_numpy_numbers_are_numbers_and_nan_powers_are_refused():
+    sim = Simulation(ScenarioConfig(robot=replace(RobotConfig(), mass=np.int64(13), friction=np.float32(0.9)),
+                                    sim=SimConfig(physics_hz=np.float64(240), control_hz=np.int64(50)),
+                                    commands=(WaitCommand(0.1),)))
+    with pytest.raises(ValueError, match=r"motor powers must be numbers, got \(0.5, nan, 0.0, 0.0\)"):
+        sim.drivetrain.set_powers((0.5, math.nan, 0.0, 0.0))

@@ -62,3 +62,10 @@ def test_point_lines_follow_the_units():
 def test_an_unknown_unit_is_named():
     with pytest.raises(ValueError, match="length unit 'furlong'"):
         Precision.for_units(Units("furlong", "deg"))
+
+
+@pytest.mark.parametrize("theta", [-math.pi, math.pi, 3 * math.pi])
+def test_a_half_turn_reads_plus_180_never_minus(theta):
+    pose = Pose(0.0, 0.0, theta)
+    r = readout(Units("in", "deg"), (0.0, 0.0, theta), (0, 0, 0), (0, 0, 0, 0), pose.field_from_robot().matrix)
+    assert r.pose[2] == "180.0"
