@@ -425,6 +425,18 @@ def _placed(x: float, y: float, heading: float, pts: Iterable[tuple[float, float
     return [(float(px), float(py)) for px, py in field_from_body @ local]
 
 
+def _on_hull(point: tuple[float, float], hull: Sequence[tuple[float, float]]) -> bool:
+    """True if `point` is a hull vertex or lies on a hull edge (a collinear vertex)."""
+    px, py = point
+    scale = max(max(abs(x), abs(y)) for x, y in hull) or 1.0
+    for (ax, ay), (bx, by) in zip(hull, [*hull[1:], hull[0]]):
+        cross = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+        dot = (px - ax) * (bx - ax) + (py - ay) * (by - ay)
+        if abs(cross) <= 1e-9 * scale * scale and -1e-12 <= dot <= (bx - ax) ** 2 + (by - ay) ** 2 + 1e-12:
+            return True
+    return False
+
+
 def _convex_hull(pts: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
     pts = sorted(set(pts))
     if len(pts) <= 2:
@@ -787,7 +799,19 @@ class _Loader:
         if len(hull) < 3 or area <= 1e-12:
             ctx.error(pp, f"vertices must enclose an area (got {show(pts)})")
             return None
-        return tuple(out)
+        # pymunk collides with the convex hull of the points; a concave outline would be
+        # drawn one way and hit another, so say so instead.
+        for i, vertex in enumerate(out):
+            if not _on_hull(vertex, hull):
+                ctx.error(
+                    _join(pp, i),
+                    "makes the polygon concave; pymunk collides with the convex hull, so split the shape "
+                    f"into convex obstacles (got {show(pts[i])})",
+                )
+                return None
+        # Kept in hull order (counter-clockwise, no repeats), so what is drawn is what collides
+        # even when the file lists the corners crossing over.
+        return tuple(hull)
 
     def check_inside(self, p: str, ob: Obstacle, half: float) -> None:
         kind, geom = _obstacle_outline(ob)

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
+import re
 
+import numpy as np
 import pytest
 
 from sandbox.config import (
@@ -683,3 +685,29 @@ def test_a_snapshot_after_the_end_is_reported_beside_other_render_errors():
         "b.toml: render.width: must be an even number of pixels >= 160 (got 721)",
         "b.toml: render.snapshots[1]: must be within the run, 0 to 2 s (got 7)",
     ]
+
+
+POLYGON = """[[field.obstacles]]
+shape = "polygon"
+x = 30
+y = 30
+points = {points}
+[[commands]]
+wait = 1
+"""
+
+
+def test_a_concave_polygon_is_refused_and_names_the_vertex():
+    with pytest.raises(ScenarioError, match=re.escape(
+        "poly.toml: field.obstacles[0].points[3]: makes the polygon concave; pymunk collides with the convex hull, "
+        "so split the shape into convex obstacles (got [5, 2])"
+    )):
+        load_scenario_text(POLYGON.format(points="[[0,0],[10,0],[10,10],[5,2],[0,10]]"), source="poly.toml")
+
+
+def test_polygon_corners_are_kept_in_hull_order_whatever_order_the_file_gives():
+    crossed = load_scenario_text(POLYGON.format(points="[[0,0],[10,10],[10,0],[0,10]]"), source="poly.toml")
+    collinear = load_scenario_text(POLYGON.format(points="[[0,0],[5,0],[10,0],[10,10],[0,10]]"), source="poly.toml")
+    square = [[0.0, 0.0], [10 * INCH, 0.0], [10 * INCH, 10 * INCH], [0.0, 10 * INCH]]
+    np.testing.assert_allclose(crossed.field.obstacles[0].points, square, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(collinear.field.obstacles[0].points, square, rtol=0, atol=1e-12)
