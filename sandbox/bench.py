@@ -177,8 +177,11 @@ def _export_section(args: argparse.Namespace) -> list[str]:
         from sandbox.render.bench import export_benchmark
     except ImportError as exc:
         return [f"export: skipped, the renderer is not importable ({exc})"]
+    from sandbox.scenario import DEFAULT_SCENARIO, load_scenario
+
+    trajectory = Simulation(load_scenario(DEFAULT_SCENARIO)).run()
     try:
-        result = export_benchmark(frames=args.frames, verbose=False)
+        result = export_benchmark(trajectory, frames=args.frames, verbose=False)
     except RuntimeError as exc:
         return [f"export: skipped ({exc})"]
     return [

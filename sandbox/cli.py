@@ -31,6 +31,7 @@ from typing import Any
 from sandbox import __version__
 from sandbox.config import LAYERS, ScenarioConfig
 from sandbox.scenario import (
+    DEFAULT_SCENARIO,
     Problem,
     ScenarioError,
     bundled_scenarios,
@@ -40,7 +41,6 @@ from sandbox.scenario import (
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 
-DEFAULT_SCENARIO = "default"
 
 
 class _Parser(argparse.ArgumentParser):

@@ -105,6 +105,7 @@ from sandbox.config import (
 )
 
 __all__ = [
+    "DEFAULT_SCENARIO",
     "Problem",
     "ScenarioError",
     "apply_overrides",
@@ -1430,6 +1431,10 @@ def load_scenario_text(text: str, source: str = "<memory>", overrides: Mapping[s
     if overrides:
         data, set_paths = apply_overrides(data, overrides)
     return parse_scenario(data, source, set_paths=set_paths)
+
+
+DEFAULT_SCENARIO = "default"
+"""The bundled demo `sandbox run` plays with no arguments (`assets/scenarios/default.toml`)."""
 
 
 def bundled_scenarios() -> dict[str, Path]:

@@ -6,12 +6,12 @@ Two timings over the same frames, same ffmpeg settings, same run:
 - full export: `export_video`, drawing every frame while ffmpeg encodes the earlier ones.
 
 The ratio encoder-only / full export is 1.0 when drawing costs nothing extra, i.e. is
-entirely hidden behind encoding. Run ``python -m sandbox.render.bench``.
+entirely hidden behind encoding. `sandbox bench --only export` runs it on the default
+scenario (the renderer itself never simulates).
 """
 
 from __future__ import annotations
 
-import argparse
 import tempfile
 import time
 from dataclasses import replace
@@ -29,18 +29,6 @@ is then between neighbouring frames, as in the real video (a cycle of frames spr
 the run would make each step a jump and the encoder slower), and memory stays small."""
 
 
-DEFAULT_SCENARIO = "default"
-"""The bundled demo `sandbox run` plays with no arguments."""
-
-
-def default_trajectory() -> Trajectory:
-    """The bundled default scenario, simulated."""
-    from sandbox.scenario import load_scenario
-    from sandbox.simulation import Simulation
-
-    return Simulation(load_scenario(DEFAULT_SCENARIO)).run()
-
-
 def _fit(trajectory: Trajectory, frames: int, width: int) -> Trajectory:
     """The same run rendered `width` px wide at the fps that gives exactly `frames` frames."""
     end = float(trajectory.t[-1])
@@ -52,14 +40,14 @@ def _fit(trajectory: Trajectory, frames: int, width: int) -> Trajectory:
     return replace(trajectory, config=config)
 
 
-def export_benchmark(trajectory: Trajectory | None = None, *, frames: int = 300, width: int = 1280,
+def export_benchmark(trajectory: Trajectory, *, frames: int = 300, width: int = 1280,
                      verbose: bool = True) -> dict:
     """Time encoder-only and full export of `frames` frames `width` px wide.
 
     Parameters
     ----------
-    trajectory : Trajectory, optional
-        The run to draw; default the bundled default scenario, simulated.
+    trajectory : Trajectory
+        The run to draw (`sandbox bench` uses the bundled default scenario).
     frames : int
         Frames per timing (the run's fps is adjusted to give exactly this many).
     width : int
@@ -77,7 +65,7 @@ def export_benchmark(trajectory: Trajectory | None = None, *, frames: int = 300,
     exe = ffmpeg_exe()
     if exe is None:
         raise RuntimeError("the export benchmark needs imageio-ffmpeg's ffmpeg binary")
-    run = _fit(default_trajectory() if trajectory is None else trajectory, frames, width)
+    run = _fit(trajectory, frames, width)
     renderer = Renderer(run)
     times = renderer.frame_times()
     if len(times) != frames:
@@ -127,16 +115,3 @@ def export_benchmark(trajectory: Trajectory | None = None, *, frames: int = 300,
         print(f"  full export  : {result['export_fps']:7.1f} frames/s ({export_s:.2f} s)")
         print(f"  encoder-only / full-export time = {result['ratio']:.2f}")
     return result
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m sandbox.render.bench", description=__doc__.splitlines()[0])
-    parser.add_argument("--frames", type=int, default=300)
-    parser.add_argument("--width", type=int, default=1280)
-    args = parser.parse_args(argv)
-    export_benchmark(frames=args.frames, width=args.width)
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,13 +1,10 @@
 """A single small, crisp still: drawn large, then scaled down (area averaging).
 
-`python -m sandbox.render.still` regenerates the README picture,
-``assets/readme_still.png``: the default scenario at 2.6 s (mid-run, pushing the game
-element, so the force arrows and the moving frames show), 1280 px wide.
+`python -m sandbox.readme_still` uses it to regenerate the README picture.
 """
 
 from __future__ import annotations
 
-import argparse
 import os
 from collections.abc import Iterable
 from pathlib import Path
@@ -42,22 +39,3 @@ def write_still(
     # The still has the size a video frame `width` px wide has, not the big frame's size / n.
     small = cv2.resize(frame, (width, image_height(width)), interpolation=cv2.INTER_AREA)
     return write_png(path, small)
-
-
-def main(argv: list[str] | None = None) -> int:
-    from sandbox.assets import assets_dir
-    from sandbox.render.bench import DEFAULT_SCENARIO, default_trajectory
-
-    parser = argparse.ArgumentParser(prog="python -m sandbox.render.still",
-                                     description=f"Write a frame of the {DEFAULT_SCENARIO} scenario as a PNG.")
-    parser.add_argument("output", nargs="?", default=str(assets_dir() / "readme_still.png"))
-    parser.add_argument("--width", type=int, default=1280)
-    parser.add_argument("--time", type=float, default=2.6, help="seconds into the run (default 2.6)")
-    args = parser.parse_args(argv)
-    out = write_still(default_trajectory(), args.output, width=args.width, t=args.time)
-    print(f"wrote {out} ({out.stat().st_size // 1024} KB)")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
