@@ -63,8 +63,8 @@ def exp_coordinates(
     x: float, y: float, theta: float, dx: float, dy: float, dtheta: float
 ) -> tuple[float, float, float]:
     """:meth:`Pose.exp` on plain floats: pose (x, y, theta) moved by the body displacement
-    (dx, dy, dtheta). For loops that integrate many steps (odometry) without building
-    a Pose per step; `Pose.exp` itself is this function.
+    (dx, dy, dtheta), for a loop that would rather not build a Pose per step;
+    `Pose.exp` itself is this function.
 
     >>> exp_coordinates(0.0, 0.0, 0.0, math.pi, 0.0, math.pi)
     (0.0, 2.0, 3.141592653589793)

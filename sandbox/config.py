@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from dataclasses import field as dc_field
 from typing import Literal
 
-from kinematics import Pose
+from kinematics import WHEEL_NAMES, Pose  # WHEEL_NAMES re-exported: the lecture's lf, lb, rb, rf
 
 INCH = 0.0254
 
@@ -34,8 +34,6 @@ LENGTH_UNITS: dict[str, float] = {"in": INCH, "ft": 12 * INCH, "m": 1.0, "cm": 0
 ANGLE_UNITS: dict[str, float] = {"deg": math.pi / 180.0, "rad": 1.0}
 """Radians per unit for each angle unit a scenario may use."""
 
-WHEEL_NAMES = ("lf", "lb", "rb", "rf")
-"""The lecture's wheel order, used everywhere: left-front, left-back, right-back, right-front."""
 
 LAYERS = ("field", "robot", "axes", "camera", "points", "vectors", "forces", "trail", "odometry", "hud")
 """Renderer layer names. `[render] layers` picks a subset; the renderer stacks them in its own

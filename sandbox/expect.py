@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from kinematics.transforms import wrap_angle
 from sandbox.atomic import write_text_atomic
 from sandbox.config import ScenarioConfig, Units
 from sandbox.scenario import quantity_kind
@@ -129,10 +130,6 @@ def _clean(value: float) -> float:
     return float(f"{value:.12g}")
 
 
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
 def evaluate_expectations(trajectory: Trajectory) -> list[ExpectationResult]:
     """Check every `[[expect]]` of the trajectory's scenario; one result per quantity."""
     cfg: ScenarioConfig = trajectory.config
@@ -149,7 +146,7 @@ def evaluate_expectations(trajectory: Trajectory) -> list[ExpectationResult]:
             kind = quantity_kind(key)
             error_si = measured_si - expected_si
             if kind == "angle":
-                error_si = _wrap(error_si)
+                error_si = wrap_angle(error_si)
             tol_si = ex.heading if kind in ("angle", "rate") else ex.position
             results.append(
                 ExpectationResult(

@@ -860,7 +860,7 @@ class _Loader:
 
     def preset(self, kind: str, name: str, path: str):
         """The named robot or motor preset, or None after an error."""
-        from sandbox import presets  # the physics' own module; imported late so loading is cheap
+        from sandbox import presets  # imported late: it reads the preset files
 
         table = presets.robot_presets() if kind == "robot" else presets.motor_presets()
         if name not in table:

@@ -22,7 +22,7 @@ import os
 from collections.abc import Mapping
 from typing import Any
 
-from sandbox.config import ScenarioConfig, Units
+from sandbox.config import INCH, ScenarioConfig, Units
 from sandbox.scenario import load_scenario
 from sandbox.trajectory import Trajectory
 
@@ -97,7 +97,7 @@ def assert_pose_near(
         pose_si = (float(p.x), float(p.y), float(p.theta))
         units = units or Units("m", "rad")
     if tol is None:
-        tol = units.length_from_si(0.0254)
+        tol = units.length_from_si(INCH)
     if heading_tol is None:
         heading_tol = units.angle_from_si(math.radians(2.0))
     measured = (units.length_from_si(pose_si[0]), units.length_from_si(pose_si[1]), units.angle_from_si(pose_si[2]))

@@ -16,7 +16,7 @@ field              shape        meaning (SI; frame)
 t                  (N,)         seconds
 pose               (N, 3)       x, y (m), theta (rad, unwrapped); field frame
 twist              (N, 3)       vx, vy (m/s), omega (rad/s); robot (body) frame
-wheel_speeds       (N, 4)       rad/s, lf lb rb rf, as the encoders see them
+wheel_speeds       (N, 4)       rad/s, lf lb rb rf: the wheels' true spin (slip included)
 powers             (N, 4)       commanded motor power in [-1, 1], lf lb rb rf
 wheel_forces       (N, 4)       N, signed, along each wheel's traction direction
                                 (1, s_i)/sqrt(2) in the robot frame, after the traction cap
@@ -45,7 +45,6 @@ import numpy as np
 from sandbox.atomic import write_text_atomic
 from sandbox.config import WHEEL_NAMES, ScenarioConfig
 
-_STATE_KEYS = ("x", "y", "heading", "vx", "vy", "omega")
 
 
 @dataclass(frozen=True, slots=True, eq=False)

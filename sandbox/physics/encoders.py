@@ -44,10 +44,6 @@ class WheelEncoders:
         self._noise = float(noise)
         self._rng = rng
 
-    @property
-    def ideal(self) -> bool:
-        return self._step == 0.0 and self._noise == 0.0
-
     def read(self, true_angles: Sequence[float]) -> tuple[float, float, float, float]:
         """The four readings (rad) for the wheels' true angles (rad)."""
         if self._step == 0.0 and self._noise == 0.0:

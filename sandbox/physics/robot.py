@@ -116,7 +116,7 @@ class Drivetrain:
 
     __slots__ = (
         "body", "shape", "kinematics", "motor", "dt", "inertia",
-        "_h", "_ainv", "_a", "_fx", "_fy", "_px", "_py", "_cap", "_tau_stall", "_inv_free",
+        "_a", "_cap", "_tau_stall", "_inv_free",
         "_friction", "_brake", "_inv_j",
         "powers", "_drive", "_volts", "wheel_speeds", "wheel_angles", "ground_torques", "slip",
         "vx", "vy", "omega", "_slipped", "_coasting", "_space_step", "_apply", "_unit_forces", "_points",
@@ -156,7 +156,7 @@ class Drivetrain:
         m_inv = np.diag([1.0 / mass, 1.0 / mass, 1.0 / moment])
         a = h_ik @ m_inv @ h_ik.T + np.eye(4) / self.inertia
         self._a = tuple(tuple(float(v) for v in row) for row in a)
-        self._ainv = tuple(tuple(float(v) for v in row) for row in np.linalg.inv(a))
+        a_inv = np.linalg.inv(a)
         # Inverses of A's principal blocks, keyed by the bitmask of the gripping wheels:
         # the slip solve picks the one for the wheels not at the traction cap.
         self._block_inverses = {
@@ -167,16 +167,13 @@ class Drivetrain:
             for mask in range(1, 16)
             for idx in [[i for i in range(4) if mask >> i & 1]]
         }
-        self._h = tuple(tuple(float(v) for v in row) for row in h_ik)
-        # Flat copies: unpacking one flat tuple per step is cheaper than nested ones.
-        self._h_flat = tuple(v for row in self._h for v in row)
-        self._ainv_flat = tuple(v for row in self._ainv for v in row)
-        # Chassis force per unit ground torque: the wheel's row of H_ik without the moment term.
-        self._fx = tuple(float(v) for v in h_ik[:, 0])
-        self._fy = tuple(float(v) for v in h_ik[:, 1])
-        positions = self.kinematics.wheel_positions
-        self._px = tuple(float(v) for v in positions[:, 0])
-        self._py = tuple(float(v) for v in positions[:, 1])
+        # Flat tuples of floats: unpacking one flat tuple per step is cheaper than nested ones.
+        self._h_flat = tuple(float(v) for v in h_ik.ravel())
+        self._ainv_flat = tuple(float(v) for v in a_inv.ravel())
+        # Chassis force per unit ground torque: the wheel's row of H_ik without the moment
+        # term, (1, s_i) / r, as (fx, fy) pairs flattened; applied at the wheel's contact point.
+        self._unit_forces = tuple(float(v) for v in h_ik[:, :2].ravel())
+        self._points = tuple((float(x), float(y)) for x, y in self.kinematics.wheel_positions)
         # |F| = sqrt(2) |tau| / r <= mu m g / 4, as a cap on the ground torque.
         self._cap = mu * mass * GRAVITY / 4.0 * r / math.sqrt(2.0)
         self._tau_stall = self.motor.stall_torque
@@ -203,14 +200,7 @@ class Drivetrain:
         self._coasting = not self._brake
         self._space_step = space.step
         self._apply = self.body.apply_force_at_local_point
-        self._unit_forces = tuple(v for pair in zip(self._fx, self._fy) for v in pair)  # flat: one unpack a step
-        self._points = tuple(zip(self._px, self._py))
         self._read()
-
-    @property
-    def traction_cap(self) -> float:
-        """Largest force magnitude one wheel can put on the floor, N (mu m g / 4)."""
-        return self._cap * math.sqrt(2.0) / self.kinematics.wheel_radius
 
     def wheel_forces(self) -> tuple[float, float, float, float]:
         """Last step's signed force of each wheel along its traction direction, N."""

@@ -17,7 +17,7 @@ import numpy as np
 
 from kinematics import Pose
 from kinematics.transforms import apply_homogeneous
-from sandbox.config import LAYERS, Obstacle
+from sandbox.config import INCH, LAYERS, Obstacle
 from sandbox.render import draw, style
 from sandbox.render.hud import Hud, number
 from sandbox.render.labels import LabelPlacer, around_point, beside_tip
@@ -27,7 +27,7 @@ from sandbox.render.sketch import RobotSketch
 from sandbox.render.style import Sizes
 from sandbox.trajectory import Trajectory
 
-TILE = 24 * 0.0254
+TILE = 24 * INCH
 """An FTC foam mat tile is 24 in square."""
 
 # Labels are placed in this order, so the earlier ones keep their natural spot: the robot's
