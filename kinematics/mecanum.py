@@ -31,8 +31,10 @@ WHEEL_NAMES: tuple[str, str, str, str] = ("lf", "lb", "rb", "rf")
 # The strafe sign s_i of each wheel's row of H_ik, (1, s_i, ...): the direction its rollers
 # let it push. lf and rb push along (1, -1), lb and rf along (1, 1).
 _STRAFE_SIGNS = np.array([-1.0, 1.0, -1.0, 1.0])
+_STRAFE_SIGNS.setflags(write=False)  # shared by every kinematics object: never to be written
 # Which side each wheel turns the robot from: left wheels driving forward turn it clockwise.
 _TURN_SIGNS = np.array([-1.0, -1.0, 1.0, 1.0])
+_TURN_SIGNS.setflags(write=False)
 
 
 @dataclass(frozen=True, slots=True)

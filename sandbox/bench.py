@@ -17,8 +17,9 @@ from __future__ import annotations
 import argparse
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import pymunk
 
@@ -195,7 +196,7 @@ def _export_section(args: argparse.Namespace) -> list[str]:
 
 Section = Callable[[argparse.Namespace], list[str]]
 
-SECTIONS: dict[str, Section] = {"physics": _physics_section, "export": _export_section}
+SECTIONS: Mapping[str, Section] = MappingProxyType({"physics": _physics_section, "export": _export_section})
 """Benchmark sections in the order they run: a function taking the parsed arguments and
 returning the lines to print. A new benchmark adds its entry here."""
 

@@ -16,8 +16,10 @@ converts the file's units on the way in; outputs for a person convert back throu
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from dataclasses import field as dc_field
+from types import MappingProxyType
 from typing import Literal
 
 from kinematics import WHEEL_NAMES, Pose  # WHEEL_NAMES re-exported: the lecture's lf, lb, rb, rf
@@ -28,10 +30,10 @@ GRAVITY = 9.80665
 """m/s^2 (standard gravity), pulling every body into the floor; it sets the wheels' normal
 loads and so the traction cap mu * m * g / 4."""
 
-LENGTH_UNITS: dict[str, float] = {"in": INCH, "ft": 12 * INCH, "m": 1.0, "cm": 0.01, "mm": 0.001}
+LENGTH_UNITS: Mapping[str, float] = MappingProxyType({"in": INCH, "ft": 12 * INCH, "m": 1.0, "cm": 0.01, "mm": 0.001})
 """Metres per unit for each length unit a scenario may use."""
 
-ANGLE_UNITS: dict[str, float] = {"deg": math.pi / 180.0, "rad": 1.0}
+ANGLE_UNITS: Mapping[str, float] = MappingProxyType({"deg": math.pi / 180.0, "rad": 1.0})
 """Radians per unit for each angle unit a scenario may use."""
 
 

@@ -77,6 +77,7 @@ import tomllib
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -210,7 +211,9 @@ def _fmt(x: float) -> str:
 _MISSING = object()
 
 
-_SYNONYMS = {"theta": "heading", "angle": "heading", "mu": "friction", "powers": "power", "rpm": "free_speed_rpm"}
+_SYNONYMS = MappingProxyType(
+    {"theta": "heading", "angle": "heading", "mu": "friction", "powers": "power", "rpm": "free_speed_rpm"}
+)
 """Words people reach for that difflib would not match to the key they mean."""
 
 
@@ -519,7 +522,9 @@ _ROBOT_KEYS = (
 _MOTOR_KEYS = ("preset", "name", "free_speed_rpm", "stall_torque", "stall_current", "free_current", "voltage")
 _OBSTACLE_KEYS = ("shape", "name", "x", "y", "heading", "width", "height", "radius", "points", "movable", "mass", "friction")
 _ACTIONS = ("power", "drive", "goto", "wait")
-_MODIFIERS = {"power": ("duration",), "drive": ("duration", "frame"), "goto": ("timeout", "tolerance"), "wait": ()}
+_MODIFIERS = MappingProxyType(
+    {"power": ("duration",), "drive": ("duration", "frame"), "goto": ("timeout", "tolerance"), "wait": ()}
+)
 _POSE_KEYS = ("x", "y", "heading", "vx", "vy", "omega")
 _ODOMETRY_KEYS = ("odo_x", "odo_y", "odo_heading")
 _START_KEYS = ("x", "y", "heading")

@@ -8,7 +8,9 @@ writes only the numbers and the bars.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import cv2
 import numpy as np
@@ -35,10 +37,10 @@ def fixed(value: float, digits: int, width: int = 0) -> str:
     return s.replace("-", " " if width else "") if s.lstrip().startswith("-") and float(s) == 0.0 else s
 
 
-LENGTH_DIGITS: dict[str, int] = {"m": 3, "cm": 1, "mm": 0, "in": 1, "ft": 2}
+LENGTH_DIGITS: Mapping[str, int] = MappingProxyType({"m": 3, "cm": 1, "mm": 0, "in": 1, "ft": 2})
 """Decimals for a length (and a speed) in each unit: about a millimetre, or a tenth of an inch."""
 
-ANGLE_DIGITS: dict[str, int] = {"deg": 1, "rad": 3}
+ANGLE_DIGITS: Mapping[str, int] = MappingProxyType({"deg": 1, "rad": 3})
 """Decimals for an angle (and a rate) in each unit: about a tenth of a degree."""
 
 ROTATION_DIGITS = 3

@@ -24,6 +24,7 @@ from kinematics.transforms import robot_from_camera
 from sandbox.config import GRAVITY, CameraConfig, RobotConfig
 
 ROLLER_SIGNS = np.array([-1.0, 1.0, -1.0, 1.0])
+ROLLER_SIGNS.setflags(write=False)
 """s_i for lf, lb, rb, rf: traction direction (1, s_i)/sqrt(2) in the robot frame."""
 
 WHEEL_WIDTH = 0.038
