@@ -13,7 +13,7 @@ Pose(x=1, y=1, θ=90°)
 
 from __future__ import annotations
 
-import math
+import math  # noqa: F401 - the doctests use it
 from dataclasses import dataclass
 from typing import Any
 

@@ -22,7 +22,7 @@ from dataclasses import field as dc_field
 from types import MappingProxyType
 from typing import Literal
 
-from kinematics import WHEEL_NAMES, Pose  # WHEEL_NAMES re-exported: the lecture's lf, lb, rb, rf
+from kinematics import WHEEL_NAMES, Pose  # noqa: F401 - WHEEL_NAMES re-exported: lf, lb, rb, rf
 
 INCH = 0.0254
 

@@ -54,7 +54,7 @@ def test_first_spot_past_an_arrow_tip_is_straight_on():
 def test_a_second_label_at_the_same_spot_moves_aside():
     placer = LabelPlacer((0, 0, 400, 400))
     first = placer.place(beside_tip((100, 200), (200, 200), (30, 12), 3.0), (30, 12))
-    second = placer.place(beside_tip((150, 200), (205, 200), (30, 12), 3.0), (30, 12))
+    placer.place(beside_tip((150, 200), (205, 200), (30, 12), 3.0), (30, 12))
     assert first == (203, 194)
     a, b = placer.placed
     assert overlap(a, b) == 0.0
