@@ -105,6 +105,20 @@ class Obstacle:
     """Coulomb friction coefficient between a movable element and the floor."""
     name: str = ""
 
+    def local_vertices(self) -> tuple[tuple[float, float], ...]:
+        """A box's or polygon's corners in the obstacle's own frame, counter-clockwise
+        (the one outline the physics, the checks and the renderer all use); () for a circle.
+
+        >>> Obstacle(shape="box", width=2.0, height=1.0).local_vertices()
+        ((-1.0, -0.5), (1.0, -0.5), (1.0, 0.5), (-1.0, 0.5))
+        """
+        if self.shape == "box":
+            w, h = self.width / 2.0, self.height / 2.0
+            return ((-w, -h), (w, -h), (w, h), (-w, h))
+        if self.shape == "polygon":
+            return tuple((float(x), float(y)) for x, y in self.points)
+        return ()
+
 
 @dataclass(frozen=True, slots=True)
 class FieldConfig:

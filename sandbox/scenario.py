@@ -507,9 +507,7 @@ def _obstacle_outline(ob: Obstacle) -> tuple[str, Any]:
     """("poly", vertices) or ("circle", (x, y, r)) in the field frame, SI."""
     if ob.shape == "circle":
         return "circle", (ob.x, ob.y, ob.radius)
-    if ob.shape == "box":
-        return "poly", _rect_corners(ob.x, ob.y, ob.heading, ob.width, ob.height)
-    return "poly", _convex_hull(_placed(ob.x, ob.y, ob.heading, ob.points))
+    return "poly", _placed(ob.x, ob.y, ob.heading, ob.local_vertices())
 
 
 # ----------------------------------------------------------------------------- sections

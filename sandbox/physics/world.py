@@ -82,11 +82,9 @@ def _local_vertices(obstacle: Obstacle, where: str) -> list[tuple[float, float]]
     if obstacle.shape == "box":
         if not (obstacle.width > 0 and obstacle.height > 0):
             raise ValueError(f"{where}: a box needs width > 0 and height > 0, got {obstacle.width!r} x {obstacle.height!r}")
-        w, h = obstacle.width / 2.0, obstacle.height / 2.0
-        return [(-w, -h), (w, -h), (w, h), (-w, h)]
-    if len(obstacle.points) < 3:
+    elif len(obstacle.points) < 3:
         raise ValueError(f"{where}: a polygon needs at least 3 points, got {len(obstacle.points)}")
-    return [(float(px), float(py)) for px, py in obstacle.points]
+    return list(obstacle.local_vertices())
 
 
 @dataclass(slots=True)

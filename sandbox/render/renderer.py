@@ -64,10 +64,7 @@ def _obstacle_outline(obstacle: Obstacle, steps: int = 40) -> np.ndarray:
     if obstacle.shape == "circle":
         a = np.linspace(0.0, 2.0 * math.pi, steps, endpoint=False)
         return obstacle.radius * np.stack([np.cos(a), np.sin(a)], axis=1)
-    if obstacle.shape == "polygon":
-        return np.asarray(obstacle.points, dtype=float).reshape(-1, 2)
-    w, h = obstacle.width / 2.0, obstacle.height / 2.0
-    return np.array([(w, h), (-w, h), (-w, -h), (w, -h)])
+    return np.asarray(obstacle.local_vertices(), dtype=float).reshape(-1, 2)
 
 
 def _pose_matrix(x: float, y: float, theta: float) -> np.ndarray:
