@@ -27,7 +27,7 @@ The schema (every length and angle in the file's `[units]`; defaults in brackets
     [sim]     physics_hz [240]  control_hz [50, or physics_hz if lower]   (control_hz <= physics_hz)
     [field]   size [144 in]  walls [true]
     [[field.obstacles]]  shape = "box" | "circle" | "polygon" ["box"], x, y, heading [0],
-              width + height (box) | radius (circle) | points = [[x, y], ...] (polygon),
+              width + height (box) | radius (circle) | points = [[x, y], ...] (convex polygon),
               movable [false], mass [0.5 kg], friction [0.4, floor], name (for <name>_x keys)
     [robot]   preset [none: the strafer's numbers], mass (kg), length, width, wheel_radius,
               half_track, half_wheelbase, friction (mu), zero_power = "brake" | "float",
