@@ -31,10 +31,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from kinematics import MecanumKinematics
 from kinematics.transforms import rotate_field_to_robot, wrap_angle
+from sandbox.checks import finite_number
 from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, ScenarioConfig, WaitCommand, whole_steps
 
 K_P = 4.0
@@ -48,9 +47,7 @@ SETTLE_TIME = 0.25
 
 
 def _finite(value, where: str) -> float:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) or not math.isfinite(value):
-        raise ValueError(f"{where} must be a finite number, got {value!r}")
-    return float(value)
+    return finite_number(value, where)
 
 
 class Controller:

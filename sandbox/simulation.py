@@ -43,6 +43,7 @@ import numpy as np
 from kinematics import Pose
 from kinematics.odometry import MecanumOdometry
 from kinematics.transforms import field_to_robot_many, robot_to_camera
+from sandbox.checks import positive_number
 from sandbox.config import GotoCommand, ScenarioConfig, whole_steps
 from sandbox.control import Controller
 from sandbox.physics.encoders import WheelEncoders
@@ -52,9 +53,7 @@ from sandbox.trajectory import Trajectory
 
 
 def _rate(value, where: str) -> float:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{where} must be a positive number of Hz, got {value!r}")
-    return float(value)
+    return positive_number(value, where, "Hz")
 
 
 class Simulation:

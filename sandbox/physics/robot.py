@@ -56,6 +56,7 @@ import pymunk
 
 from kinematics import MecanumKinematics
 from kinematics.transforms import rotate_field_to_robot
+from sandbox.checks import positive_number
 from sandbox.config import GRAVITY, RobotConfig
 from sandbox.motor import FLOAT_FRICTION_SMOOTHING, DCMotor
 
@@ -77,9 +78,7 @@ _ACTIVE_SET_PASSES = 8
 
 
 def _positive(value: float, what: str) -> float:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"robot {what} must be a positive number, got {value!r}")
-    return float(value)
+    return positive_number(value, f"robot {what}")
 
 
 def physics_substeps(robot: RobotConfig, physics_hz: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA) -> int:
