@@ -15,7 +15,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 
 from kinematics.transforms import wrap_angle
 from sandbox.atomic import write_text_atomic
@@ -31,7 +30,6 @@ __all__ = [
     "quantity_unit",
     "summary_dict",
     "to_file_units",
-    "values_at",
     "write_summary",
 ]
 
@@ -103,28 +101,6 @@ def to_file_units(key: str, value_si: float, units: Units) -> float:
     return float(units.angle_from_si(value_si))
 
 
-def _interp(t: np.ndarray, values: np.ndarray, time: float) -> float:
-    return float(np.interp(time, t, values))
-
-
-def values_at(trajectory: Trajectory, time: float) -> dict[str, float]:
-    """Every expectable quantity at `time` (s, clamped to the run), SI.
-
-    Pose, twist, wheel odometry (odo_x, odo_y, odo_heading) and tracked points come
-    from `Trajectory.sample`; the named obstacles' poses (`<name>_x`, `_y`, `_heading`,
-    as in the CSV) are interpolated from the trajectory's arrays.
-    """
-    t = np.asarray(trajectory.t, dtype=float)
-    time = float(min(max(time, float(t[0])), float(t[-1])))
-    out = {k: float(v) for k, v in trajectory.sample(time).items() if isinstance(v, (int, float, np.floating))}
-    poses = np.asarray(trajectory.obstacle_poses, dtype=float)
-    for k, ob in enumerate(trajectory.config.field.obstacles):
-        if ob.name and poses.ndim == 3 and k < poses.shape[1]:
-            for i, suffix in enumerate(("x", "y", "heading")):
-                out[f"{ob.name}_{suffix}"] = _interp(t, poses[:, k, i], time)
-    return out
-
-
 def _clean(value: float) -> float:
     """A number the file gave, back from SI: -23.999999999999996 in reads as -24 again."""
     return float(f"{value:.12g}")
@@ -138,7 +114,7 @@ def evaluate_expectations(trajectory: Trajectory) -> list[ExpectationResult]:
     results = []
     for index, ex in enumerate(cfg.expect):
         time = end if ex.at == "end" else float(ex.at)
-        values = values_at(trajectory, time)
+        values = trajectory.sample(time)  # every expectable quantity, SI
         for key, expected_si in ex.targets:
             if key not in values:
                 raise KeyError(f"the trajectory does not record {key!r} (have {sorted(values)})")

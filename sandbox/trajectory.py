@@ -93,13 +93,18 @@ class Trajectory:
         columns["odo_x"] = self.odometry[:, 0]
         columns["odo_y"] = self.odometry[:, 1]
         columns["odo_heading"] = self.odometry[:, 2]
+        for k, obstacle in enumerate(self.config.field.obstacles):
+            if obstacle.name:  # named obstacles can be expected: <name>_x, _y, _heading
+                for i, suffix in enumerate(("x", "y", "heading")):
+                    columns[f"{obstacle.name}_{suffix}"] = self.obstacle_poses[:, k, i]
         return columns
 
     def sample(self, t: float) -> dict[str, float]:
         """The state at time `t` (s), SI: linear between the rows either side, clamped to the run.
 
         Keys: x, y, heading (rad, unwrapped), vx, vy, omega (robot frame), odo_x, odo_y,
-        odo_heading, and `<point>_robot_x` / `<point>_robot_y` for each tracked point.
+        odo_heading, `<point>_robot_x` / `<point>_robot_y` for each tracked point, and
+        `<name>_x` / `_y` / `_heading` for each named obstacle.
         """
         if len(self) == 0:
             raise ValueError("sample() on an empty trajectory")
