@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import difflib
 import os
 import re
 import sys
@@ -35,6 +34,7 @@ from sandbox.scenario import (
     Problem,
     ScenarioError,
     bundled_scenarios,
+    layer_problems,
     load_scenario,
     parse_set_option,
 )
@@ -186,12 +186,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _layers_option(text: str) -> tuple[str, ...]:
     names = [n.strip() for n in text.split(",") if n.strip()]
-    problems = []
-    for name in names:
-        if name not in LAYERS:
-            close = difflib.get_close_matches(name, LAYERS, n=1, cutoff=0.6)
-            hint = f'did you mean "{close[0]}"? ' if close else ""
-            problems.append(Problem("--layers", "", f"unknown layer; {hint}known: {', '.join(LAYERS)} (got \"{name}\")"))
+    problems = [Problem("--layers", "", message) for _, message in layer_problems(names)]
     if not names:
         problems.append(Problem("--layers", "", f"names no layer; pick from {', '.join(LAYERS)} (got \"{text}\")"))
     if problems:

@@ -113,6 +113,7 @@ __all__ = [
     "bundled_scenarios",
     "expectation_keys",
     "load_scenario",
+    "layer_problems",
     "load_scenario_text",
     "parse_scenario",
     "parse_set_option",
@@ -1262,16 +1263,28 @@ def read_layers(ctx: _Ctx, value: Any, path: str, default):
     if not isinstance(value, (list, tuple)):
         ctx.error(path, f"must be an array of layer names from {', '.join(LAYERS)} (got {show(value)})")
         return None
-    ok = True
-    for i, v in enumerate(value):
+    problems = layer_problems(value)
+    for i, message in problems:
+        ctx.error(_join(path, i), message)
+    if problems:
+        return None
+    return tuple(layer for layer in LAYERS if layer in value)
+
+
+def layer_problems(names: Sequence[Any]) -> list[tuple[int, str]]:
+    """(index, message) for every name in `names` that is not a render layer; the file's
+    `[render] layers` and the CLI's `--layers` report through this one check.
+
+    >>> layer_problems(["field", "robto"])
+    [(1, 'unknown layer; did you mean "robot"? known: field, robot, axes, camera, points, vectors, forces, trail, odometry, hud (got "robto")')]
+    """
+    out = []
+    for i, v in enumerate(names):
         if not isinstance(v, str) or v not in LAYERS:
             close = difflib.get_close_matches(v, LAYERS, n=1, cutoff=0.6) if isinstance(v, str) else []
             hint = f'did you mean "{close[0]}"? ' if close else ""
-            ctx.error(_join(path, i), f"unknown layer; {hint}known: {', '.join(LAYERS)} (got {show(v)})")
-            ok = False
-    if not ok:
-        return None
-    return tuple(layer for layer in LAYERS if layer in value)
+            out.append((i, f"unknown layer; {hint}known: {', '.join(LAYERS)} (got {show(v)})"))
+    return out
 
 
 # ----------------------------------------------------------------------------- overrides
