@@ -42,6 +42,11 @@ LAYERS = ("field", "robot", "axes", "camera", "points", "vectors", "forces", "tr
 order so that nothing important is hidden (the HUD panel last)."""
 
 
+MAX_SECONDS = 3600.0
+"""The longest run, and any one command, in seconds: an hour of simulated time is far
+past any FTC match and keeps a typo (1e9) from a run that never ends."""
+
+
 def whole_steps(seconds: float, hz: float) -> int:
     """The whole number of steps at `hz` nearest `seconds`, halves rounded up.
 

@@ -88,6 +88,7 @@ from sandbox.config import (
     ANGLE_UNITS,
     LAYERS,
     LENGTH_UNITS,
+    MAX_SECONDS,
     CameraConfig,
     DriveCommand,
     Expectation,
@@ -107,6 +108,7 @@ from sandbox.config import (
 
 __all__ = [
     "DEFAULT_SCENARIO",
+    "MAX_SECONDS",
     "Problem",
     "ScenarioError",
     "apply_overrides",
@@ -329,6 +331,7 @@ class _Ctx:
         le: float | None = None,
         lt: float | None = None,
         integer: bool = False,
+        le_seconds: bool = False,
     ) -> Any:
         value = table.get(key, _MISSING)
         p = _join(path, key)
@@ -337,10 +340,13 @@ class _Ctx:
                 self.error(p, "required key is missing")
                 return None
             return default
-        return self.check_number(value, p, gt=gt, ge=ge, le=le, lt=lt, integer=integer)
+        return self.check_number(value, p, gt=gt, ge=ge, le=le, lt=lt, integer=integer, le_seconds=le_seconds)
 
-    def check_number(self, value: Any, p: str, *, gt=None, ge=None, le=None, lt=None, integer=False) -> Any:
-        """value as a float (or int), or None after recording what is wrong."""
+    def check_number(
+        self, value: Any, p: str, *, gt=None, ge=None, le=None, lt=None, integer=False, le_seconds=False
+    ) -> Any:
+        """value as a float (or int), or None after recording what is wrong. `le_seconds`
+        caps a time at `MAX_SECONDS`, with its own message."""
         if integer:
             if isinstance(value, bool) or not isinstance(value, int):
                 self.error(p, f"must be an integer (got {show(value)})")
@@ -372,6 +378,9 @@ class _Ctx:
             return None
         if le is not None and ge is None and gt is None and not number <= le:
             self.error(p, f"must be <= {_fmt(le)} (got {show(value)})")
+            return None
+        if le_seconds and number > MAX_SECONDS:
+            self.error(p, f"must be at most {_fmt(MAX_SECONDS)} s (got {show(value)})")
             return None
         return int(value) if integer else number
 
@@ -617,12 +626,14 @@ class _Loader:
         robot = self.read_robot()
         points = self.read_points()
         commands = self.read_commands()
-        duration = ctx.number(data, "", "duration", None, gt=0)
+        duration = ctx.number(data, "", "duration", None, gt=0, le_seconds=True)
         render = self.read_render()
 
         timeline_end = 0.0
         if commands is not None:
             timeline_end = ScenarioConfig(commands=commands).timeline_end
+        if duration is None and timeline_end > MAX_SECONDS:
+            ctx.error("commands", f"the timeline lasts {_fmt(timeline_end)} s; a run is at most {_fmt(MAX_SECONDS)} s")
         if commands is not None and not commands and "duration" not in data:
             ctx.error("commands", "nothing to run: add at least one [[commands]] entry or a duration")
         end_time = duration if duration is not None else timeline_end
@@ -1081,16 +1092,16 @@ class _Loader:
             return ctx.number(merged, where.get(m, p), m, default, **kw)
 
         if action == "wait":
-            seconds = ctx.check_number(value, ap, gt=0)
+            seconds = ctx.check_number(value, ap, gt=0, le_seconds=True)
             return None if seconds is None else WaitCommand(duration=seconds)
 
         if action == "power":
             if not isinstance(value, (list, tuple)) or len(value) != 4:
                 ctx.error(ap, f"must be an array of 4 powers [lf, lb, rb, rf] (got {show(value)})")
-                mod_number("duration", gt=0)
+                mod_number("duration", gt=0, le_seconds=True)
                 return None
             powers = [ctx.check_number(v, _join(ap, i), ge=-1, le=1) for i, v in enumerate(value)]
-            duration = mod_number("duration", gt=0)
+            duration = mod_number("duration", gt=0, le_seconds=True)
             if None in powers or duration is None:
                 return None
             return PowerCommand(powers=tuple(powers), duration=duration)
@@ -1100,7 +1111,7 @@ class _Loader:
             ctx.error(ap, f"must be an inline table {keys} (got {show(value)})")
             for m in ("duration", "timeout"):
                 if m in mods:
-                    mod_number(m, None, gt=0)
+                    mod_number(m, None, gt=0, le_seconds=True)
             return None
 
         if action == "drive":
@@ -1109,7 +1120,7 @@ class _Loader:
             strafe = ctx.number(value, ap, "strafe", 0.0, ge=-1, le=1)
             turn = ctx.number(value, ap, "turn", 0.0, ge=-1, le=1)
             frame = ctx.choice(merged, where.get("frame", p), "frame", ("robot", "field"), "robot")
-            duration = mod_number("duration", gt=0)
+            duration = mod_number("duration", gt=0, le_seconds=True)
             if None in (fwd, strafe, turn, frame, duration):
                 return None
             return DriveCommand(forward=fwd, strafe=strafe, turn=turn, frame=frame, duration=duration)
@@ -1121,7 +1132,7 @@ class _Loader:
         x = self.L(ctx.number(value, ap, "x"))
         y = self.L(ctx.number(value, ap, "y"))
         heading = self.A(ctx.number(value, ap, "heading"))
-        timeout = mod_number("timeout", d.timeout, gt=0)
+        timeout = mod_number("timeout", d.timeout, gt=0, le_seconds=True)
         pos_tol, head_tol = d.position_tolerance, d.heading_tolerance
         if "tolerance" in merged:
             tol = merged["tolerance"]

@@ -44,7 +44,7 @@ from kinematics import Pose
 from kinematics.odometry import MecanumOdometry
 from kinematics.transforms import field_to_robot_many, robot_to_camera
 from sandbox.checks import positive_number
-from sandbox.config import GotoCommand, ScenarioConfig, whole_steps
+from sandbox.config import MAX_SECONDS, GotoCommand, ScenarioConfig, whole_steps
 from sandbox.control import Controller
 from sandbox.physics.encoders import WheelEncoders
 from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain, physics_substeps
@@ -79,6 +79,10 @@ class Simulation:
         if self.control_hz > requested_hz:
             raise ValueError(
                 f"{config.source}: sim.control_hz ({self.control_hz:g}) must not exceed sim.physics_hz ({requested_hz:g})"
+            )
+        if config.end_time > MAX_SECONDS:
+            raise ValueError(
+                f"{config.source}: the run would last {config.end_time:g} s; at most {MAX_SECONDS:g} s"
             )
         self.substeps = physics_substeps(config.robot, requested_hz, wheel_inertia)
         self.physics_hz = requested_hz * self.substeps

@@ -159,3 +159,8 @@ def test_commands_switch_at_the_tick_nearest_their_nominal_end_without_piling_up
     firsts = [int(np.argmax(trajectory.powers[:, 0] == p)) for p in (0.1, 0.2, 0.3, 0.4)]
     assert firsts == [0, 13, 25, 38]
     assert trajectory.t[-1] == pytest.approx(1.0)
+
+
+def test_a_run_longer_than_an_hour_is_refused_before_it_starts():
+    with pytest.raises(ValueError, match=r"<memory>: the run would last 1e\+308 s; at most 3600 s"):
+        Simulation(ScenarioConfig(commands=(WaitCommand(1e308),)))

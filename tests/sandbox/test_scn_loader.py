@@ -711,3 +711,13 @@ def test_polygon_corners_are_kept_in_hull_order_whatever_order_the_file_gives():
     square = [[0.0, 0.0], [10 * INCH, 0.0], [10 * INCH, 10 * INCH], [0.0, 10 * INCH]]
     np.testing.assert_allclose(crossed.field.obstacles[0].points, square, rtol=0, atol=1e-12)
     np.testing.assert_allclose(collinear.field.obstacles[0].points, square, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("[[commands]]\nwait = 1e308\n", "t.toml: commands[0].wait: must be at most 3600 s (got 1e+308)"),
+    ("duration = 1e9\n[[commands]]\nwait = 1\n", "t.toml: duration: must be at most 3600 s (got 1000000000.0)"),
+    ("[[commands]]\nwait = 3000\n[[commands]]\nwait = 3000\n", "t.toml: commands: the timeline lasts 6000 s; a run is at most 3600 s"),
+])
+def test_a_run_lasts_at_most_an_hour(text, message):
+    with pytest.raises(ScenarioError, match=re.escape(message)):
+        load_scenario_text(text, source="t.toml")
