@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from kinematics import _validate
-from kinematics.state import Twist
+from kinematics.state import Pose, State, Twist
 
 __all__ = ["WHEEL_NAMES", "MecanumKinematics", "WheelSpeeds"]
 
@@ -124,6 +124,9 @@ def _wheel_speed_array(speeds: Any, name: str) -> np.ndarray:
 def _twist_array(twist: Any) -> np.ndarray:
     if isinstance(twist, Twist):
         return twist.as_vector()
+    if isinstance(twist, (Pose, State)):
+        # Both turn into 3 or 6 numbers, but a pose is a place, not a velocity.
+        raise ValueError(f"twist must be a Twist or (vx, vy, omega), got a {type(twist).__name__}")
     return _validate.vector(twist, 3, "twist")
 
 

@@ -184,3 +184,10 @@ def test_wheel_speeds_scale_add_and_subtract_and_keep_their_names():
 def test_text_is_not_a_wheel_speed():
     with pytest.raises(ValueError, match=r"wheel speeds u must be numeric, got \['1', '2', '3', '4'\]"):
         MecanumKinematics(0.05, 0.2, 0.2).twist_from_wheel_speeds(["1", "2", "3", "4"])
+
+
+def test_a_pose_is_not_a_twist():
+    from kinematics import Pose
+
+    with pytest.raises(ValueError, match="twist must be a Twist or \\(vx, vy, omega\\), got a Pose"):
+        MecanumKinematics(0.05, 0.2, 0.2).wheel_speeds_from_twist(Pose(1.0, 0.0, 0.0))
