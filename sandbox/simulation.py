@@ -239,10 +239,16 @@ class Simulation:
         if pending:
             odometry_rows.extend(map(tuple, self.odometry.update_many(pending).tolist()))
 
-    def trajectory(self) -> Trajectory:
-        """The rows recorded so far as a Trajectory (a copy; the run may go on)."""
+    def trajectory(self, first_row: int = 0) -> Trajectory:
+        """The rows recorded so far as a Trajectory (a copy; the run may go on).
+
+        `first_row` > 0 gives only the rows from there on: a live view takes the new rows
+        each frame at a cost that does not grow with the run (see `Renderer.extend`).
+        """
         self._fold_odometry()
-        rows = self._rows
+        if not (isinstance(first_row, int) and 0 <= first_row < len(self._rows["t"])):
+            raise ValueError(f"first_row must be a row index in [0, {len(self._rows['t'])}), got {first_row!r}")
+        rows = {name: column[first_row:] for name, column in self._rows.items()} if first_row else self._rows
         n = len(rows["t"])
         k = len(self.world.obstacles)
         pose = _stack(rows["pose"], n, 3)

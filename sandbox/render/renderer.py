@@ -122,6 +122,13 @@ class Renderer:
     def end_time(self) -> float:
         return self._sampler.end_time
 
+    def extend(self, rows: Trajectory) -> None:
+        """Take on rows recorded after the last one drawn so far (same run, same config),
+        keeping the background and the trail already drawn: live play draws a growing run
+        this way, at a cost per frame that does not grow with the run's length."""
+        self._sampler.extend(rows)
+        self._trail_px = np.concatenate([self._trail_px, to_fixed(self.layout.to_pixels(rows.pose[:, :2]))])
+
     def frame_times(self) -> np.ndarray:
         """The video's frame times in seconds: k / fps for k = 0 .. floor(T * fps)."""
         return np.arange(frame_count(self.end_time, self.fps)) / self.fps

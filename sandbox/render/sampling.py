@@ -62,6 +62,15 @@ def _unwrap_last(a: np.ndarray) -> np.ndarray:
     return out
 
 
+def _joined_angles(head: np.ndarray, tail: np.ndarray) -> np.ndarray:
+    """`head` then `tail` (N, ..., 3) along time, the tail's angles moved by whole turns to
+    continue from the head's last row."""
+    turns = np.round((head[-1, ..., 2] - tail[0, ..., 2]) / (2.0 * math.pi))
+    tail = tail.copy()
+    tail[..., 2] += 2.0 * math.pi * turns
+    return np.concatenate([head, tail])
+
+
 def _check_shape(name: str, a: np.ndarray | None, shape: tuple[int, ...]) -> None:
     if a is None:
         raise ValueError(f"trajectory.{name} is missing (expected shape {shape})")
@@ -106,6 +115,30 @@ class TrajectorySampler:
         self._contacts = np.asarray(trajectory.contacts)
         self._obstacles = _unwrap_last(trajectory.obstacle_poses)
         self._in_view = None if trajectory.points_in_view is None else np.asarray(trajectory.points_in_view, bool)
+
+    def extend(self, rows: Trajectory) -> None:
+        """Append rows that follow on from this sampler's last one (a running simulation's
+        newer rows, `Simulation.trajectory(first_row=...)`), so a live view does not build
+        a sampler over the whole, growing run for every frame.
+
+        Angles carry on from the last row: the new rows' are shifted by whole turns so
+        the step between the two is less than half a turn, as `np.unwrap` over the whole
+        run would make it.
+        """
+        tail = TrajectorySampler(rows)
+        if tail._t[0] <= self._t[-1]:
+            raise ValueError(f"rows must start after t = {float(self._t[-1])!r} s, got t = {float(tail._t[0])!r} s")
+        self._t = np.concatenate([self._t, tail._t])
+        self._pose = _joined_angles(self._pose, tail._pose)
+        self._twist = np.concatenate([self._twist, tail._twist])
+        self._wheel_speeds = np.concatenate([self._wheel_speeds, tail._wheel_speeds])
+        self._wheel_forces = np.concatenate([self._wheel_forces, tail._wheel_forces])
+        self._slip = np.concatenate([self._slip, tail._slip])
+        self._odometry = _joined_angles(self._odometry, tail._odometry)
+        self._contacts = np.concatenate([self._contacts, tail._contacts])
+        self._obstacles = _joined_angles(self._obstacles, tail._obstacles)
+        if self._in_view is not None and tail._in_view is not None:
+            self._in_view = np.concatenate([self._in_view, tail._in_view])
 
     @property
     def times(self) -> np.ndarray:
