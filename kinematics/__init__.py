@@ -1,4 +1,5 @@
-"""The lecture's maths: frames, transforms, pose/twist/state, mecanum kinematics, odometry.
+"""The lecture's maths: frames, transforms, pose/twist/state, mecanum kinematics, odometry
+(drive wheels and tracking wheels).
 
 Pure numpy; nothing here knows about physics, rendering or scenario files.
 
@@ -11,6 +12,7 @@ array([-12.,  72.])
 from kinematics.mecanum import WHEEL_NAMES, MecanumKinematics, WheelSpeeds
 from kinematics.odometry import MecanumOdometry, euler_step, exp_step
 from kinematics.state import Pose, State, Twist
+from kinematics.tracking import ThreePodOdometry, TrackingPod, TwoPodImuOdometry
 from kinematics.transforms import (
     Transform,
     apply_homogeneous,
@@ -30,8 +32,11 @@ __all__ = [
     "MecanumOdometry",
     "Pose",
     "State",
+    "ThreePodOdometry",
+    "TrackingPod",
     "Transform",
     "Twist",
+    "TwoPodImuOdometry",
     "WheelSpeeds",
     "apply_homogeneous",
     "euler_step",
