@@ -30,6 +30,14 @@ from sandbox.trajectory import Trajectory
 TILE = 24 * INCH
 """An FTC foam mat tile is 24 in square."""
 
+MIN_TILE_PX = 4.0
+"""Below this size (pixels) tiles are not drawn: the floor is one plain square."""
+
+MAX_LABELLED_POINTS = 8
+"""Tracked points drawn with their vectors and a label; any beyond get only a dot (in the
+background, as they never move), so a frame's cost stays bounded however many points a
+file tracks (a thousand labelled points would cover the field and take seconds a frame)."""
+
 # Labels are placed in this order, so the earlier ones keep their natural spot: the robot's
 # axes first (they move with the robot and are what the lecture is about), then the tracked
 # points' readouts, then the camera's axes, which give way to both, then a note on an
@@ -220,6 +228,9 @@ class Renderer:
             for i, obstacle in enumerate(self.trajectory.config.field.obstacles):
                 if not obstacle.movable:
                     self._draw_obstacle(square, i, (obstacle.x, obstacle.y, obstacle.heading))
+        if "points" in self.layers:
+            for p_px in self._points_px[MAX_LABELLED_POINTS:]:
+                draw.circle(square, p_px, 5.0 * self.sizes.k, style.POINT, -1)
         if "axes" in self.layers:
             self._draw_field_axes(square)
         if "hud" in self.layers:
@@ -239,6 +250,11 @@ class Renderer:
             draw.fill(img, outer, style.WALL)
             draw.polyline(img, outer, style.WALL_EDGE, self.sizes.thin)
         n = max(1, int(math.ceil(field.size / TILE - 1e-9)))
+        if self.layout.metres_to_pixels(TILE) < MIN_TILE_PX:
+            # Tiles too small to see (a huge field) would only cost time, n^2 polygons for
+            # nothing: the floor is drawn as one plain square instead.
+            draw.fill(img, to_fixed(to_px([(-half, -half), (half, -half), (half, half), (-half, half)])), style.TILE_A)
+            n = 0
         for i in range(n):
             for j in range(n):
                 x0, y0 = -half + i * TILE, -half + j * TILE
@@ -430,7 +446,7 @@ class Renderer:
         head = 10.0 * sizes.k
         draw.arrow(img, origin, centre_px, style.FIELD_VECTOR, sizes.line, head)
         placer.add_segment(origin / ONE, centre_px / ONE)
-        for p in self._points_px:
+        for p in self._points_px[:MAX_LABELLED_POINTS]:
             draw.arrow(img, origin, p, style.FIELD_POINT_VECTOR, sizes.line, head)
             draw.arrow(img, centre_px, p, style.ROBOT_VECTOR, sizes.line, head)
             placer.add_segment(origin / ONE, p / ONE)
@@ -444,11 +460,12 @@ class Renderer:
         scale, th = sizes.label_scale, sizes.text_thickness
         ring = 9.0 * sizes.k
         gap = 10.0 * sizes.k
-        for k, (point, p_px) in enumerate(zip(self.trajectory.config.points, self._points_px)):
-            seen = state.points_in_view is not None and bool(state.points_in_view[k])
+        if state.points_in_view is not None:
+            for k in np.flatnonzero(state.points_in_view):
+                draw.circle(img, self._points_px[k], ring, style.CAMERA, sizes.line)
+        labelled = self.trajectory.config.points[:MAX_LABELLED_POINTS]
+        for k, (point, p_px) in enumerate(zip(labelled, self._points_px)):
             draw.circle(img, p_px, 5.0 * sizes.k, style.POINT, -1)
-            if seen:
-                draw.circle(img, p_px, ring, style.CAMERA, sizes.line)
             anchor = p_px / ONE
             placer.add_keep_clear((anchor[0] - ring, anchor[1] - ring, anchor[0] + ring, anchor[1] + ring))
             fx, fy = units.length_from_si(self._points_field[k])
