@@ -3,6 +3,7 @@
     sandbox run [SCENARIO] [--out DIR] [--no-video] [--set key.path=value ...] [--layers L1,L2] [--quiet]
     sandbox check PATH... [--jobs N] [--update | --update-all]
     sandbox validate PATH...
+    sandbox plot RUN_DIR [--out FILE]
     sandbox list
     sandbox bench [...]
 
@@ -66,7 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
         "run",
         help="run one scenario and write its trajectory, summary, video and snapshots",
         description="Run one scenario. Writes DIR/trajectory.csv and DIR/summary.json, and unless "
-        "--no-video also DIR/video.mp4 and PNG snapshots in DIR/snapshots/.",
+        "--no-video also DIR/video.mp4, DIR/plots.png and PNG snapshots in DIR/snapshots/.",
     )
     run.add_argument(
         "scenario",
@@ -75,7 +76,7 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"a scenario file, or the name of a bundled one (default: {DEFAULT_SCENARIO}; see `sandbox list`)",
     )
     run.add_argument("--out", metavar="DIR", help="output folder (default: out/<scenario name>)")
-    run.add_argument("--no-video", action="store_true", help="skip the MP4 and the PNG snapshots")
+    run.add_argument("--no-video", action="store_true", help="skip the MP4, the PNG snapshots and plots.png")
     run.add_argument(
         "--set",
         dest="overrides",
@@ -124,6 +125,16 @@ def build_parser() -> argparse.ArgumentParser:
         description="List the bundled scenarios and the robot and motor presets, one line each.",
     )
     lst.set_defaults(func=_cmd_list, parser=lst)
+
+    plot = sub.add_parser(
+        "plot",
+        help="redraw RUN_DIR/plots.png from RUN_DIR/trajectory.csv",
+        description="Redraw the plots of a finished run (x, y, heading; vx, vy, omega; wheel speeds and "
+        "powers; slip; odometry error) from its trajectory.csv, in the scenario's units.",
+    )
+    plot.add_argument("run_dir", metavar="RUN_DIR", help="a folder `sandbox run` wrote (holding trajectory.csv)")
+    plot.add_argument("--out", metavar="FILE", help="write here instead of RUN_DIR/plots.png")
+    plot.set_defaults(func=_cmd_plot, parser=plot)
 
     bench = sub.add_parser(
         "bench",
@@ -263,6 +274,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
                                         progress=not args.quiet)
                 )
                 written.extend(render.write_snapshots(trajectory, out / "snapshots", layers=config.render.layers))
+                from sandbox.plots import PLOTS_NAME, plot_trajectory
+
+                written.append(plot_trajectory(trajectory, out / PLOTS_NAME))
                 if config.render.gif:
                     written.append(render.export_gif(trajectory, out / "video.gif"))
         except OSError as err:
@@ -281,6 +295,20 @@ def _cmd_run(args: argparse.Namespace) -> int:
         for line in stale_output_notes(out, written, no_video=args.no_video, gif=config.render.gif):
             print(line, file=sys.stderr)
     return EXIT_FAILED if failed else EXIT_OK
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from sandbox.plots import PlotError, plot_run_dir
+
+    try:
+        path = plot_run_dir(args.run_dir, args.out)
+    except PlotError as err:
+        print(err, file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as err:
+        raise OutputError(f"cannot write {err.filename or args.out or args.run_dir}: {err.strerror or err}") from None
+    print(f"wrote {path}")
+    return EXIT_OK
 
 
 def _simulate_or_explain(config: ScenarioConfig):
@@ -326,6 +354,7 @@ def stale_output_notes(out: Path, written: Sequence[Path], *, no_video: bool, gi
     notes = []
     for name, why in (
         ("video.mp4", "not written with --no-video"),
+        ("plots.png", "not written with --no-video"),
         ("video.gif", "not written with --no-video" if no_video else "render.gif is false"),
     ):
         path = out / name

@@ -43,6 +43,7 @@ def test_run_with_video_writes_mp4_and_snapshots(tmp_path, capsys):
     assert main(["run", "lecture-translation", "--out", str(out), "--quiet", "--layers", "field,robot,points"]) == 0
     assert (out / "video.mp4").stat().st_size > 0
     assert (out / "snapshots" / "final.png").is_file()
+    assert (out / "plots.png").is_file()
     assert "wrote" not in capsys.readouterr().out  # --quiet
 
 
