@@ -25,7 +25,7 @@ import numpy as np
 from kinematics import _validate
 from kinematics.mecanum import MecanumKinematics, WheelSpeeds
 from kinematics.state import Pose, Twist, exp_coefficients_array
-from kinematics.transforms import cos_sin
+from kinematics.rotation import rotate, rotate_by
 
 __all__ = ["MecanumOdometry", "euler_step", "exp_step"]
 
@@ -48,12 +48,8 @@ def euler_step(pose: Pose, displacement: Twist) -> Pose:
         raise ValueError(f"pose must be a Pose, got {type(pose).__name__}")
     if not isinstance(displacement, Twist):
         raise ValueError(f"displacement must be a Twist, got {type(displacement).__name__}")
-    c, s = cos_sin(pose.theta)
-    return Pose(
-        pose.x + c * displacement.vx - s * displacement.vy,
-        pose.y + s * displacement.vx + c * displacement.vy,
-        pose.theta + displacement.omega,
-    )
+    dx, dy = rotate(pose.theta, displacement.vx, displacement.vy)
+    return Pose(pose.x + dx, pose.y + dy, pose.theta + displacement.omega)
 
 
 class MecanumOdometry:
@@ -158,11 +154,10 @@ class MecanumOdometry:
         # (Summing from the start value keeps the same order as one update at a time.)
         theta = np.cumsum(np.concatenate(([start.theta], dtheta)))
         if self._method == "exp":
-            a, b = exp_coefficients_array(dtheta)
-            dx, dy = a * dx - b * dy, b * dx + a * dy
-        c, s = np.cos(theta[:-1]), np.sin(theta[:-1])
-        x = np.cumsum(np.concatenate(([start.x], c * dx - s * dy)))
-        y = np.cumsum(np.concatenate(([start.y], s * dx + c * dy)))
+            dx, dy = rotate_by(*exp_coefficients_array(dtheta), dx, dy)
+        field_dx, field_dy = rotate(theta[:-1], dx, dy)
+        x = np.cumsum(np.concatenate(([start.x], field_dx)))
+        y = np.cumsum(np.concatenate(([start.y], field_dy)))
         poses = np.column_stack([x[1:], y[1:], theta[1:]])
         x, y, theta = (float(v) for v in poses[-1])
         self._pose = Pose(x, y, theta)

@@ -20,7 +20,9 @@ from typing import Any
 import numpy as np
 
 from kinematics import _validate
-from kinematics.transforms import Transform, _degrees_text, cos_sin, wrap_angle
+from kinematics.angles import wrap_angle
+from kinematics.rotation import cos_sin, rotate, rotate_by, unrotate
+from kinematics.transforms import Transform, _degrees_text
 
 __all__ = ["Pose", "State", "Twist"]
 
@@ -31,14 +33,21 @@ __all__ = ["Pose", "State", "Twist"]
 _SERIES_BELOW = 1e-3
 
 
+def _sin_over_series(a2: Any) -> Any:
+    """sin(a)/a from a^2, by its Taylor series (floats or arrays)."""
+    return 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0))
+
+
+def _versine_over_series(a: Any, a2: Any) -> Any:
+    """(1 - cos(a))/a by its Taylor series (floats or arrays)."""
+    return a / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0)))
+
+
 def _exp_coefficients(angle: float) -> tuple[float, float]:
     """``(sin(a)/a, (1 - cos(a))/a)``: the SE(2) exponential's translation coefficients."""
     if abs(angle) < _SERIES_BELOW:
         a2 = angle * angle
-        return (
-            1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)),
-            angle / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0))),
-        )
+        return _sin_over_series(a2), _versine_over_series(angle, a2)
     half_sin = cos_sin(angle / 2.0)[1]
     # 1 - cos(a) = 2 sin^2(a/2) avoids the cancellation of the textbook form at small a.
     return cos_sin(angle)[1] / angle, 2.0 * half_sin * half_sin / angle
@@ -51,11 +60,9 @@ def exp_coefficients_array(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     a2 = a * a
     small = np.abs(a) < _SERIES_BELOW
     safe = np.where(small, 1.0, a)  # keeps 0/0 out of the closed form's unused lanes
-    half_sin = np.sin(safe / 2.0)
-    sin_over = np.where(small, 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)), np.sin(safe) / safe)
-    versine_over = np.where(
-        small, a / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0))), 2.0 * half_sin * half_sin / safe
-    )
+    half_sin = cos_sin(safe / 2.0)[1]
+    sin_over = np.where(small, _sin_over_series(a2), cos_sin(safe)[1] / safe)
+    versine_over = np.where(small, _versine_over_series(a, a2), 2.0 * half_sin * half_sin / safe)
     return sin_over, versine_over
 
 
@@ -69,11 +76,10 @@ def exp_coordinates(
     >>> exp_coordinates(0.0, 0.0, 0.0, math.pi, 0.0, math.pi)
     (0.0, 2.0, 3.141592653589793)
     """
-    a, b = _exp_coefficients(dtheta)
-    step_x = a * dx - b * dy
-    step_y = b * dx + a * dy
-    c, s = cos_sin(theta)
-    return (x + c * step_x - s * step_y, y + s * step_x + c * step_y, theta + dtheta)
+    # V(dtheta) @ (dx, dy) is the chord in the start frame; V has a rotation's shape.
+    step_x, step_y = rotate_by(*_exp_coefficients(dtheta), dx, dy)
+    field_x, field_y = rotate(theta, step_x, step_y)
+    return (x + field_x, y + field_y, theta + dtheta)
 
 
 def _log_coefficient(angle: float) -> float:
@@ -146,8 +152,7 @@ class Twist:
         Twist(vx=2, vy=0, ω=0.5 rad/s)
         """
         v = _validate.vector(velocity_field, 2, "velocity_field")
-        c, s = cos_sin(_validate.finite_float(theta, "theta"))
-        return cls(c * v[0] + s * v[1], -s * v[0] + c * v[1], omega)
+        return cls(*unrotate(_validate.finite_float(theta, "theta"), float(v[0]), float(v[1])), omega)
 
     def field_velocity(self, theta: float) -> np.ndarray:
         """(vx, vy) rotated into the field frame for a robot at heading ``theta``; shape (2,).
@@ -155,8 +160,7 @@ class Twist:
         >>> Twist(2, 0, 0).field_velocity(math.pi / 2)
         array([0., 2.])
         """
-        c, s = cos_sin(_validate.finite_float(theta, "theta"))
-        return np.array([c * self.vx - s * self.vy, s * self.vx + c * self.vy])
+        return np.array(rotate(_validate.finite_float(theta, "theta"), self.vx, self.vy))
 
     def __mul__(self, factor: Any) -> Twist:
         k = _validate.finite_float(factor, "factor")
@@ -302,9 +306,8 @@ class Pose:
         dt = _validate.positive_float(dt, "dt")
         angle = wrap_angle(self.theta)
         h = _log_coefficient(angle)
-        half = angle / 2.0
-        dx = h * self.x + half * self.y
-        dy = -half * self.x + h * self.y
+        # V^-1 = [[h, a/2], [-a/2, h]], a rotation's shape.
+        dx, dy = rotate_by(h, -angle / 2.0, self.x, self.y)
         return Twist(dx / dt, dy / dt, angle / dt)
 
     def __repr__(self) -> str:

@@ -23,6 +23,8 @@ from typing import Any
 import numpy as np
 
 from kinematics import _validate
+from kinematics.angles import wrap_angle
+from kinematics.rotation import cos_sin, rotate, rotate_by, unrotate
 
 __all__ = [
     "Transform",
@@ -40,53 +42,6 @@ __all__ = [
     "rotation_matrix",
     "wrap_angle",
 ]
-
-_QUARTER_TURN = math.pi / 2.0
-_TWO_PI = 2.0 * math.pi
-
-
-def cos_sin(theta: float) -> tuple[float, float]:
-    """``(cos(theta), sin(theta))``, exact at whole quarter turns.
-
-    ``math.cos(math.pi / 2)`` is 6.1e-17, not 0, so a robot turned 90 degrees would map
-    integer points to 71.99999999999999. Snapping the float multiples of pi/2 keeps the
-    lecture's examples exact and quarter-turn rotations exactly orthogonal; every other
-    angle goes straight to the libm functions. Only the first 16 turns either way are
-    snapped: beyond that the float nearest k * pi/2 sits far enough from the true multiple
-    that snapping would cost more accuracy than it saves.
-
-    >>> cos_sin(math.pi / 2)
-    (0.0, 1.0)
-    >>> cos_sin(-math.pi)
-    (-1.0, 0.0)
-    """
-    turns = theta / _QUARTER_TURN
-    k = round(turns)
-    if abs(k) <= 64 and k * _QUARTER_TURN == theta:
-        return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[k % 4]
-    return math.cos(theta), math.sin(theta)
-
-
-def wrap_angle(theta: Any) -> Any:
-    """Wrap an angle (rad) into (-pi, pi]; a float in gives a float, an array an array.
-
-    >>> wrap_angle(3 * math.pi / 2) == -math.pi / 2
-    True
-    >>> wrap_angle(-math.pi) == math.pi
-    True
-    """
-    if type(theta) is float and math.isfinite(theta):
-        # The common case, called every control tick: skip the general validation.
-        wrapped = math.remainder(theta, _TWO_PI)
-        return math.pi if wrapped <= -math.pi else wrapped
-    if np.ndim(theta) == 0:
-        value = _validate.finite_float(theta, "theta")
-        wrapped = math.remainder(value, _TWO_PI)  # in [-pi, pi], exact
-        return math.pi if wrapped <= -math.pi else wrapped
-    array = _validate.float_array(theta, "theta")
-    wrapped = np.remainder(array + math.pi, _TWO_PI) - math.pi  # [-pi, pi)
-    return np.where(wrapped <= -math.pi, wrapped + _TWO_PI, wrapped)
-
 
 def rotation_matrix(theta: float) -> np.ndarray:
     """The 2x2 rotation R(theta) taking a rotated frame's axes into its parent's.
@@ -226,9 +181,8 @@ class Transform:
         >>> Transform.from_pose(24, 36, 0).inverse()
         Transform(x=-24, y=-36, θ=0°)
         """
-        c, s = cos_sin(self.theta)
-        # -R^T t written out, so the result is exact when R is a quarter turn.
-        return Transform(-(c * self.x + s * self.y), s * self.x - c * self.y, -self.theta)
+        back_x, back_y = unrotate(self.theta, self.x, self.y)
+        return Transform(-back_x, -back_y, -self.theta)
 
     def compose(self, other: Transform) -> Transform:
         """``self @ other``: apply ``other`` first, then ``self``.
@@ -237,19 +191,14 @@ class Transform:
         """
         if not isinstance(other, Transform):
             raise ValueError(f"can only compose with a Transform, got {type(other).__name__}")
-        c, s = cos_sin(self.theta)
-        return Transform(
-            self.x + c * other.x - s * other.y,
-            self.y + s * other.x + c * other.y,
-            wrap_angle(self.theta + other.theta),
-        )
+        dx, dy = rotate(self.theta, other.x, other.y)
+        return Transform(self.x + dx, self.y + dy, wrap_angle(self.theta + other.theta))
 
     def apply(self, points: Any) -> np.ndarray:
         """Map points of shape (2,) or (N, 2) from the source frame to the destination frame."""
         p = _validate.points(points, "points")
-        c, s = cos_sin(self.theta)
-        px, py = p[..., 0], p[..., 1]
-        return np.stack([c * px - s * py + self.x, s * px + c * py + self.y], axis=-1)
+        dx, dy = rotate(self.theta, p[..., 0], p[..., 1])
+        return np.stack([dx + self.x, dy + self.y], axis=-1)
 
     def __matmul__(self, other: Any) -> Any:
         if isinstance(other, Transform):
@@ -307,14 +256,7 @@ def field_to_robot(pose: Any, points_field: Any) -> np.ndarray:
     """
     x, y, theta = _pose_parts(pose, "pose")
     p = _validate.points(points_field, "points_field")
-    c, s = cos_sin(theta)
-    return _unrotate(c, s, p[..., 0] - x, p[..., 1] - y)
-
-
-def _unrotate(c: Any, s: Any, dx: Any, dy: Any) -> np.ndarray:
-    # R(theta)^T (dx, dy): the one formula every field-to-robot conversion here uses, so a
-    # run converted at once (`field_to_robot_many`) matches one pose at a time to the bit.
-    return np.stack([c * dx + s * dy, c * dy - s * dx], axis=-1)
+    return np.stack(unrotate(theta, p[..., 0] - x, p[..., 1] - y), axis=-1)
 
 
 def field_to_robot_many(poses: Any, points_field: Any) -> np.ndarray:
@@ -344,10 +286,10 @@ def field_to_robot_many(poses: Any, points_field: Any) -> np.ndarray:
     p = _validate.float_array(points_field, "points_field")
     if p.ndim != 2 or p.shape[1] != 2:
         raise ValueError(f"points_field must have shape (P, 2), got shape {p.shape}")
-    # cos_sin per row (not np.cos) keeps the quarter-turn snapping and libm's values.
-    cs = np.array([cos_sin(theta) for theta in q[:, 2].tolist()], dtype=float).reshape(-1, 2)
-    c, s = cs[:, 0, np.newaxis], cs[:, 1, np.newaxis]
-    return _unrotate(c, s, p[np.newaxis, :, 0] - q[:, 0, np.newaxis], p[np.newaxis, :, 1] - q[:, 1, np.newaxis])
+    # The batched rotation gives each row the bits the scalar one gives that pose.
+    dx = p[np.newaxis, :, 0] - q[:, 0, np.newaxis]
+    dy = p[np.newaxis, :, 1] - q[:, 1, np.newaxis]
+    return np.stack(unrotate(q[:, 2, np.newaxis], dx, dy), axis=-1)
 
 
 def robot_to_field(pose: Any, points_robot: Any) -> np.ndarray:
@@ -373,8 +315,7 @@ def rotate_field_to_robot(theta: float, x: float, y: float) -> tuple[float, floa
     >>> rotate_field_to_robot(math.radians(30), 1.0, 0.0)
     (0.8660254037844387, -0.49999999999999994)
     """
-    c, s = math.cos(theta), math.sin(theta)
-    return c * x + s * y, c * y - s * x
+    return rotate_by(math.cos(theta), -math.sin(theta), x, y)
 
 
 def rotate_robot_to_field(theta: float, x: float, y: float) -> tuple[float, float]:
@@ -384,8 +325,7 @@ def rotate_robot_to_field(theta: float, x: float, y: float) -> tuple[float, floa
     >>> rotate_robot_to_field(math.radians(90), 1.0, 0.0)
     (6.123233995736766e-17, 1.0)
     """
-    c, s = math.cos(theta), math.sin(theta)
-    return c * x - s * y, s * x + c * y
+    return rotate_by(math.cos(theta), math.sin(theta), x, y)
 
 
 def robot_from_camera(mount_pose: Any) -> Transform:
@@ -433,5 +373,4 @@ def robot_to_camera(mount_pose: Any, points_robot: Any) -> np.ndarray:
     p = _validate.float_array(points_robot, "points_robot")
     if p.shape[-1:] != (2,):
         raise ValueError(f"points_robot must have shape (..., 2), got shape {p.shape}")
-    c, s = cos_sin(yaw)
-    return _unrotate(c, s, p[..., 0] - x, p[..., 1] - y)
+    return np.stack(unrotate(yaw, p[..., 0] - x, p[..., 1] - y), axis=-1)
