@@ -1,18 +1,28 @@
-"""Outputs appear complete or not at all.
+"""Outputs appear complete or not at all, one file at a time and one run at a time.
 
 Every file the sandbox writes goes to a temporary name beside its final name and is
 moved into place (an atomic rename on one filesystem) only once it is complete. An
-error or Ctrl-C on the way removes the temporary file and leaves any earlier file
-under the final name untouched.
+error, Ctrl-C or SIGTERM on the way removes the temporary file and leaves any earlier
+file under the final name untouched.
+
+A run's files land together (`run_folder`): they are written into a staging folder
+inside the output folder and moved into place at the end, replacing the earlier run's
+outputs, so a folder never holds one run's trajectory beside another's video; and one
+run at a time holds a folder.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
+import shutil
 import tempfile
-from collections.abc import Iterator
-from pathlib import Path
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path, PurePosixPath
+
+from sandbox.interrupt import deferred_signals
 
 
 def _read_umask() -> int:
@@ -86,3 +96,170 @@ def write_text_atomic(final: str | os.PathLike[str], text: str) -> Path:
     with atomic_path(final) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(final)
+
+
+# ----------------------------------------------------------------------------- run folders
+
+STAGING_PREFIX = ".sandbox-staging-"
+MANIFEST = ".sandbox-outputs"
+"""The file in an output folder naming (one relative path a line) what the last run wrote,
+so the next run clears exactly those and nothing of anyone else's."""
+
+
+class FolderInUse(Exception):
+    """Another run holds the output folder's lock."""
+
+
+@dataclass(frozen=True, slots=True)
+class RunFolder:
+    """One run's output folder (`final`) and the staging folder inside it where the
+    run's files are written until they all move into place together."""
+
+    final: Path
+    staging: Path
+
+    def final_path(self, path: str | os.PathLike[str]) -> Path:
+        """Where a file written under `staging` ends up (other paths unchanged)."""
+        path = Path(path)
+        try:
+            return self.final / path.relative_to(self.staging)
+        except ValueError:
+            return path
+
+
+@contextlib.contextmanager
+def run_folder(final: str | os.PathLike[str], earlier_outputs: Sequence[str] = ()) -> Iterator[RunFolder]:
+    """Hold `final` for one run: yield a `RunFolder` whose `staging` folder takes the run's
+    files; on a clean exit they replace the earlier run's outputs together.
+
+    A second run into the same folder meanwhile gets `FolderInUse` (an flock on the folder,
+    which the kernel drops when a process dies, so a killed run leaves no stale lock).
+    On the way in, staging folders a killed run left are removed. On a clean exit, with
+    SIGINT and SIGTERM held back: the files the earlier run wrote (as `MANIFEST` names
+    them, or the glob patterns `earlier_outputs` for a folder from before manifests) go,
+    the staged files move in, and the manifest names them. On an error, Ctrl-C or
+    SIGTERM the staging folder is dropped, the earlier outputs stay as they were, and
+    folders made only for this run are removed again. Other files in `final` are never
+    touched.
+
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp()) / "out"
+    >>> with run_folder(d) as folder:
+    ...     _ = write_text_atomic(folder.staging / "a.txt", "one")
+    ...     _ = write_text_atomic(folder.staging / "sub" / "b.txt", "two")
+    >>> sorted(str(p.relative_to(d)) for p in d.rglob("*"))
+    ['.sandbox-outputs', 'a.txt', 'sub', 'sub/b.txt']
+    >>> with run_folder(d) as folder:   # the next run wrote only a.txt: b.txt and sub/ go
+    ...     _ = write_text_atomic(folder.staging / "a.txt", "three")
+    >>> sorted(str(p.relative_to(d)) for p in d.rglob("*")), (d / "a.txt").read_text()
+    (['.sandbox-outputs', 'a.txt'], 'three')
+    """
+    final = Path(final)
+    created = _make_folders(final)
+    try:
+        lock = _lock(final)
+        try:
+            for stale in final.glob(f"{STAGING_PREFIX}*"):
+                shutil.rmtree(stale, ignore_errors=True)
+            try:
+                staging = Path(tempfile.mkdtemp(prefix=STAGING_PREFIX, dir=final))
+            except OSError as err:
+                raise _about(err, final) from None
+            try:
+                folder = RunFolder(final, staging)
+                yield folder
+                with deferred_signals():
+                    _commit(folder, earlier_outputs)
+            finally:
+                shutil.rmtree(staging, ignore_errors=True)
+        finally:
+            if lock is not None:
+                os.close(lock)
+    except BaseException:
+        for path in reversed(created):
+            with contextlib.suppress(OSError):
+                path.rmdir()  # only if still empty
+        raise
+
+
+def _make_folders(final: Path) -> list[Path]:
+    """mkdir -p `final`; return the folders it made, outermost first."""
+    missing = []
+    path = final
+    try:
+        while not path.exists():
+            missing.append(path)
+            path = path.parent
+        final.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise _about(err, final) from None
+    return missing[::-1]
+
+
+def _lock(folder: Path) -> int | None:
+    try:
+        import fcntl
+    except ImportError:  # not POSIX: no lock
+        return None
+    fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise FolderInUse(
+            f"{folder}: another sandbox run is writing to this folder; wait for it to finish or pick another --out"
+        ) from None
+    except OSError:  # a filesystem without locks (some network mounts): go on unlocked
+        pass
+    return fd
+
+
+def _manifest_entries(final: Path, earlier_outputs: Sequence[str]) -> set[str]:
+    """Relative paths of the earlier run's outputs in `final` (never outside it)."""
+    try:
+        lines = (final / MANIFEST).read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        lines = [p.relative_to(final).as_posix() for pattern in earlier_outputs for p in final.glob(pattern)]
+    except (OSError, UnicodeDecodeError):
+        lines = []
+    entries = set()
+    for line in lines:
+        rel = PurePosixPath(line.strip())
+        if line.strip() and not rel.is_absolute() and ".." not in rel.parts and not rel.parts[0].startswith(".sandbox"):
+            entries.add(rel.as_posix())
+    return entries
+
+
+def _commit(folder: RunFolder, earlier_outputs: Sequence[str]) -> None:
+    final, staging = folder.final, folder.staging
+    new = sorted(p.relative_to(staging).as_posix() for p in staging.rglob("*") if not p.is_dir())
+    for rel in new:  # refuse before anything moves
+        target = final / rel
+        if target.is_dir() and not target.is_symlink():
+            raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(target))
+    old = _manifest_entries(final, earlier_outputs)
+    # The union first: a run killed part-way through the moves leaves a manifest naming
+    # every file either run put here, and the next run clears them all.
+    write_text_atomic(final / MANIFEST, "".join(f"{rel}\n" for rel in sorted(old | set(new))))
+    try:
+        for rel in sorted(old - set(new)):
+            target = final / rel
+            if target.is_symlink() or target.is_file():
+                target.unlink()
+                _remove_empty_parents(target.parent, final)
+        for rel in new:
+            target = final / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(staging / rel, target)
+    except OSError as err:
+        raise _about(err, Path(err.filename) if err.filename else final) from None
+    write_text_atomic(final / MANIFEST, "".join(f"{rel}\n" for rel in new))
+
+
+def _remove_empty_parents(folder: Path, top: Path) -> None:
+    while folder != top and top in folder.parents:
+        try:
+            folder.rmdir()
+        except OSError:
+            return
+        folder = folder.parent

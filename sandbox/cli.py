@@ -7,11 +7,11 @@
     sandbox list
     sandbox bench [...]
 
-Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted.
-In `check`, a scenario the physics refuses (a ValueError from the simulation) is an
+Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted
+(Ctrl-C), 143 terminated (SIGTERM). In `check`, a scenario the physics refuses (a ValueError from the simulation) is an
 error row and exit 2, unless an expectation also failed or a scenario crashed (exit 1).
-`run` prints `sandbox: note: ...` lines (stderr) for earlier outputs in DIR it did not
-rewrite, unless --quiet; `sandbox: warning: ...` lines always.
+`run` replaces the earlier run's outputs in DIR as a whole (`sandbox.atomic.run_folder`)
+and refuses a DIR another run is writing to; `sandbox: warning: ...` lines go to stderr.
 `main(argv)` returns the exit code instead of exiting, so tests and notebooks can call it.
 """
 
@@ -30,6 +30,7 @@ from typing import Any
 
 from sandbox import __version__
 from sandbox.config import LAYERS, ScenarioConfig
+from sandbox.interrupt import describe, exit_code, handled_signals
 from sandbox.scenario import (
     DEFAULT_SCENARIO,
     Problem,
@@ -40,7 +41,7 @@ from sandbox.scenario import (
     parse_set_option,
 )
 
-EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2  # 130 and 143: sandbox.interrupt.exit_code
 
 
 
@@ -58,7 +59,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="sandbox",
         description="A 2D top-down rigid-body sandbox for FTC mecanum robots: run scenario files, "
         "film them, and check where trajectories end.",
-        epilog="Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted.",
+        epilog="Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted (Ctrl-C), "
+        "143 terminated (SIGTERM).",
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -172,13 +174,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
     try:
-        return int(args.func(args))
+        with handled_signals():
+            return int(args.func(args))
     except ScenarioError as err:
         print(err, file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("sandbox: interrupted; no partial output was kept", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    except KeyboardInterrupt as err:  # Ctrl-C, or SIGTERM (interrupt.Terminated)
+        print(f"sandbox: {describe(err)}; no partial output was kept", file=sys.stderr)
+        return exit_code(err)
     except OutputError as err:
         print(f"sandbox: {err}", file=sys.stderr)
         return EXIT_USAGE
@@ -205,8 +208,38 @@ def _layers_option(text: str) -> tuple[str, ...]:
     return tuple(layer for layer in LAYERS if layer in names)
 
 
+DIR_NAME_MAX = 100
+"""Characters of a scenario name used as its default output folder's name; a longer name
+is cut and given a hash of the whole, so it stays apart from its neighbours and well
+under any filesystem's 255-byte limit."""
+
+
 def _safe_dir_name(name: str) -> str:
-    return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "scenario"
+    """The default output folder's name for a scenario called `name`.
+
+    >>> _safe_dir_name("lecture: rotation/60°")
+    'lecture_rotation_60'
+    >>> long = _safe_dir_name("x" * 300)
+    >>> len(long), long[-9:]
+    (100, '-0d4e2ca9')
+    """
+    safe = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "scenario"
+    if len(safe) <= DIR_NAME_MAX:
+        return safe
+    import hashlib
+
+    return f"{safe[:DIR_NAME_MAX - 9]}-{hashlib.sha256(name.encode('utf-8', 'surrogatepass')).hexdigest()[:8]}"
+
+
+def _printable(text: str) -> str:
+    r"""`text` with control and other unprintable characters escaped as Python would
+    (``repr``), so a name or path printed to a terminal cannot move the cursor, recolour
+    it or fake a line.
+
+    >>> print(_printable("demo\x1b[2J\nok\u202e"))
+    demo\x1b[2J\nok\u202e
+    """
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def _count(n: int, noun: str) -> str:
@@ -228,7 +261,7 @@ def format_final(config: ScenarioConfig, final: dict[str, float]) -> str:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from sandbox.expect import evaluate_expectations, final_state, format_table, write_summary
+    from sandbox.expect import final_state, format_table
 
     overrides: dict[str, Any] = {}
     problems: list[Problem] = []
@@ -255,45 +288,22 @@ def _cmd_run(args: argparse.Namespace) -> int:
         config = replace(config, render=replace(config.render, layers=layers))
 
     out = Path(args.out) if args.out else Path("out") / _safe_dir_name(config.name)
-    if out.exists() and not out.is_dir():
-        raise OutputError(f"--out {out}: is a file, not a folder")
+    with contextlib.suppress(OSError):  # a name too long, say: the folder's own error below
+        if out.exists() and not out.is_dir():
+            raise OutputError(f"--out {_printable(str(out))}: is a file, not a folder")
     with _clean_warnings():
-        trajectory = _simulate_or_explain(config)
-        results = evaluate_expectations(trajectory)
+        trajectory, results, written = _run_into(out, config, args)
 
-        written = []
-        try:
-            trajectory.write_csv(out / "trajectory.csv")  # atomic itself
-            written.append(out / "trajectory.csv")
-            written.append(write_summary(out / "summary.json", trajectory, results))
-            if not args.no_video:
-                from sandbox import render
-
-                written.append(
-                    render.export_video(trajectory, out / "video.mp4", layers=config.render.layers,
-                                        progress=not args.quiet)
-                )
-                written.extend(render.write_snapshots(trajectory, out / "snapshots", layers=config.render.layers))
-                from sandbox.plots import PLOTS_NAME, plot_trajectory
-
-                written.append(plot_trajectory(trajectory, out / PLOTS_NAME))
-                if config.render.gif:
-                    written.append(render.export_gif(trajectory, out / "video.gif"))
-        except OSError as err:
-            where = err.filename if err.filename is not None else out
-            raise OutputError(f"cannot write {where}: {err.strerror or err}") from None
-
-    print(f"{config.name}: {format_final(config, final_state(trajectory))}")
+    name = _printable(config.name)
+    print(f"{name}: {format_final(config, final_state(trajectory))}")
     failed = [r for r in results if not r.passed]
     if results and (failed or not args.quiet):
-        print(format_table([(config.name, r) for r in results]))
+        print(format_table([(name, r) for r in results]))
     if results:
         print(f"{len(results) - len(failed)} of {len(results)} expectations passed")
     if not args.quiet:
         for path in written:
-            print(f"wrote {path}")
-        for line in stale_output_notes(out, written, no_video=args.no_video, gif=config.render.gif):
-            print(line, file=sys.stderr)
+            print(f"wrote {_printable(str(path))}")
     return EXIT_FAILED if failed else EXIT_OK
 
 
@@ -309,6 +319,55 @@ def _cmd_plot(args: argparse.Namespace) -> int:
         raise OutputError(f"cannot write {err.filename or args.out or args.run_dir}: {err.strerror or err}") from None
     print(f"wrote {path}")
     return EXIT_OK
+
+
+OUTPUT_PATTERNS = ("trajectory.csv", "summary.json", "video.mp4", "video.gif", "plots.png", "snapshots/*.png")
+"""What `run` writes, for clearing an output folder from before run manifests
+(`sandbox.atomic.MANIFEST`)."""
+
+
+def _run_into(out: Path, config: ScenarioConfig, args: argparse.Namespace):
+    """Simulate `config` and write its outputs into `out`, all together or not at all
+    (`sandbox.atomic.run_folder`); return the trajectory, the results and the paths."""
+    from sandbox.atomic import FolderInUse, run_folder
+    from sandbox.expect import evaluate_expectations, write_summary
+
+    folder = None
+    try:
+        with run_folder(out, OUTPUT_PATTERNS) as folder:
+            trajectory = _simulate_or_explain(config)
+            results = evaluate_expectations(trajectory)
+            stage = folder.staging
+            written = []
+            trajectory.write_csv(stage / "trajectory.csv")  # atomic itself
+            written.append(stage / "trajectory.csv")
+            written.append(write_summary(stage / "summary.json", trajectory, results))
+            if not args.no_video:
+                from sandbox import render
+                from sandbox.render.export import FfmpegError
+
+                try:
+                    written.append(
+                        render.export_video(trajectory, stage / "video.mp4", layers=config.render.layers,
+                                            progress=not args.quiet)
+                    )
+                    written.extend(render.write_snapshots(trajectory, stage / "snapshots", layers=config.render.layers))
+                    from sandbox.plots import PLOTS_NAME, plot_trajectory
+
+                    written.append(plot_trajectory(trajectory, stage / PLOTS_NAME))
+                    if config.render.gif:
+                        written.append(render.export_gif(trajectory, stage / "video.gif"))
+                except FfmpegError as err:  # not the OS's doing (that is an OSError): say what ffmpeg said
+                    raise OutputError(f"could not encode the video for {_printable(str(out))}: "
+                                      f"{_printable(err.last_line)}") from None
+    except FolderInUse as err:
+        raise OutputError(_printable(str(err))) from None
+    except OSError as err:
+        where = out if err.filename is None else err.filename
+        if folder is not None:
+            where = folder.final_path(where)
+        raise OutputError(f"cannot write {_printable(str(where))}: {err.strerror or err}") from None
+    return trajectory, results, [folder.final_path(p) for p in written]
 
 
 def _simulate_or_explain(config: ScenarioConfig):
@@ -343,32 +402,6 @@ def _clean_warnings():
         warnings.simplefilter("default")
         warnings.showwarning = show
         yield
-
-
-def stale_output_notes(out: Path, written: Sequence[Path], *, no_video: bool, gif: bool) -> list[str]:
-    """One line per kind of sandbox output in `out` that this run did not write.
-
-    The files are left alone (they may be someone's); the note says they are older.
-    """
-    fresh = {Path(p).resolve() for p in written}
-    notes = []
-    for name, why in (
-        ("video.mp4", "not written with --no-video"),
-        ("plots.png", "not written with --no-video"),
-        ("video.gif", "not written with --no-video" if no_video else "render.gif is false"),
-    ):
-        path = out / name
-        if path.is_file() and path.resolve() not in fresh:
-            notes.append(f"sandbox: note: {path} is from an earlier run ({why})")
-    snapshots = out / "snapshots"
-    old = sorted(p for p in snapshots.glob("*.png") if p.resolve() not in fresh) if snapshots.is_dir() else []
-    if old:
-        why = "not written with --no-video" if no_video else "not in this run's render.snapshots"
-        if len(old) == 1:
-            notes.append(f"sandbox: note: {old[0]} is from an earlier run ({why})")
-        else:
-            notes.append(f"sandbox: note: {len(old)} PNGs in {snapshots} are from an earlier run ({why})")
-    return notes
 
 
 # ----------------------------------------------------------------------------- check / validate
@@ -450,10 +483,12 @@ def _check_one(path: str) -> _Checked:
 
 def _worker_ignores_ctrl_c() -> None:
     # Ctrl-C reaches the whole process group; only the parent should react (one message,
-    # exit 130), not every worker with a traceback of its own.
+    # exit 130), not every worker with a traceback of its own. SIGTERM (the parent's, or
+    # the group's from `timeout`) ends a worker at once: it has nothing to clean up.
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def _run_all(files: Sequence[Path], jobs: int) -> list[_Checked]:
@@ -466,7 +501,14 @@ def _run_all(files: Sequence[Path], jobs: int) -> list[_Checked]:
     try:
         out = list(pool.map(_check_one, paths))
     except BaseException:
+        # An interrupt must not wait for the scenarios in flight (minutes, maybe): end the
+        # workers now. The pool has no public call for that; its processes are the ones.
+        workers = list(getattr(pool, "_processes", {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
+        for worker in workers:
+            worker.terminate()
+        for worker in workers:
+            worker.join(timeout=5)
         raise
     pool.shutdown()
     return out

@@ -11,6 +11,7 @@ removes the temporary file and re-raises, leaving any earlier file untouched.
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import queue
 import subprocess
@@ -85,6 +86,32 @@ def gif_args(width: int, height: int, fps: float, output: Path, out_width: int) 
             "-filter_complex", graph, "-loop", "0", "-f", "gif", str(output)]
 
 
+OS_ERRORS = (errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EIO, errno.EROFS, errno.EACCES)
+"""Failures of the output file that ffmpeg reports in its own words; found there, they
+become the OSError they are (a full disk is the user's to fix, not a bug)."""
+
+
+class FfmpegError(RuntimeError):
+    """ffmpeg stopped or failed; `errno` is the OS error it reported (`OS_ERRORS`), if any."""
+
+    def __init__(self, message: str, text: str) -> None:
+        super().__init__(f"{message}: {text}")
+        self.errno = next((code for code in OS_ERRORS if os.strerror(code) in text), None)
+        self.last_line = next((line.strip() for line in reversed(text.splitlines()) if line.strip()), message)
+        """ffmpeg's last word, for a one-line report."""
+
+
+@contextlib.contextmanager
+def _naming(final: Path):
+    """An ffmpeg failure the OS caused, as that OSError naming the file asked for."""
+    try:
+        yield
+    except FfmpegError as err:
+        if err.errno is None:
+            raise
+        raise OSError(err.errno, os.strerror(err.errno), str(final)) from err
+
+
 class FfmpegPipe:
     """An ffmpeg process fed raw frames through its stdin by a writer thread.
 
@@ -127,7 +154,7 @@ class FfmpegPipe:
 
     def submit(self, frame: np.ndarray) -> None:
         if self._failed.is_set():
-            raise RuntimeError(f"ffmpeg stopped accepting frames: {self._error_text()}")
+            raise FfmpegError("ffmpeg stopped accepting frames", self._error_text())
         self._queue.put(frame)
 
     def _error_text(self) -> str:
@@ -141,12 +168,12 @@ class FfmpegPipe:
         self._queue.put(None)
         self._thread.join()
         if self._failed.is_set():
-            raise RuntimeError(f"ffmpeg stopped accepting frames: {self._error_text()}")
+            raise FfmpegError("ffmpeg stopped accepting frames", self._error_text())
         with contextlib.suppress(BrokenPipeError, OSError):
             self._proc.stdin.close()
         code = self._proc.wait()
         if code != 0:
-            raise RuntimeError(f"ffmpeg failed (exit status {code}): {self._error_text()}")
+            raise FfmpegError(f"ffmpeg failed (exit status {code})", self._error_text())
 
     def abort(self) -> None:
         self._failed.set()
@@ -239,7 +266,7 @@ def export_video(
     times = renderer.frame_times()
     height, frame_width = renderer.shape[:2]
     kind, exe = _pick_encoder(encoder)
-    with atomic_path(final) as tmp, _progress(len(times), progress, final.name) as bar:
+    with _naming(final), atomic_path(final) as tmp, _progress(len(times), progress, final.name) as bar:
         if kind == "libx264":
             with FfmpegPipe(exe, x264_args(frame_width, height, renderer.fps, tmp), renderer.shape) as pipe:
                 for t in times:
@@ -287,7 +314,7 @@ def export_gif(
     renderer = Renderer(trajectory, layers=layers, width=max(2 * int(width), 160))
     times = np.arange(frame_count(renderer.end_time, fps)) / fps
     height, frame_width = renderer.shape[:2]
-    with atomic_path(final) as tmp, _progress(len(times), progress, final.name) as bar:
+    with _naming(final), atomic_path(final) as tmp, _progress(len(times), progress, final.name) as bar:
         with FfmpegPipe(exe, gif_args(frame_width, height, fps, tmp, int(width)), renderer.shape) as pipe:
             for t in times:
                 pipe.submit(renderer.draw_into(pipe.buffer(), float(t)))

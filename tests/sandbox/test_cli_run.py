@@ -21,7 +21,8 @@ def test_run_writes_csv_and_summary_and_prints_the_final_pose(tmp_path, capsys):
     printed = capsys.readouterr().out
     assert "final pose at t = 1 s: x = 24 in, y = 36 in, heading = 90 deg" in printed
     assert "5 of 5 expectations passed" in printed
-    assert sorted(p.name for p in out.iterdir()) == ["summary.json", "trajectory.csv"]
+    assert sorted(p.name for p in out.iterdir()) == [".sandbox-outputs", "summary.json", "trajectory.csv"]
+    assert (out / ".sandbox-outputs").read_text() == "summary.json\ntrajectory.csv\n"
     summary = json.loads((out / "summary.json").read_text())
     assert summary["scenario"] == "lecture-combined"
     assert summary["units"]["length"] == "in" and summary["units"]["angle"] == "deg"
@@ -255,33 +256,66 @@ def test_render_warnings_are_one_clean_line_and_do_not_leak(tmp_path, monkeypatc
     assert warnings.showwarning is before
 
 
-def test_earlier_outputs_left_in_the_folder_get_a_note(tmp_path, monkeypatch, capsys):
+def test_a_run_replaces_the_earlier_runs_outputs_and_nothing_else(tmp_path, monkeypatch, capsys):
     out = tmp_path / "o"
     (out / "snapshots").mkdir(parents=True)
+    # A folder from before manifests: every sandbox output name is the earlier run's.
     for name in ("video.mp4", "video.gif", "snapshots/final.png", "snapshots/snapshot_2s.png", "notes.txt"):
         (out / name).write_bytes(b"old")
-    assert main(["run", LECTURE, "--out", str(out), "--no-video"]) == 0
-    assert capsys.readouterr().err.splitlines() == [
-        f"sandbox: note: {out / 'video.mp4'} is from an earlier run (not written with --no-video)",
-        f"sandbox: note: {out / 'video.gif'} is from an earlier run (not written with --no-video)",
-        f"sandbox: note: 2 PNGs in {out / 'snapshots'} are from an earlier run (not written with --no-video)",
-    ]
-    assert (out / "video.mp4").read_bytes() == b"old"  # kept, not deleted
-    # --quiet drops the notes.
     assert main(["run", LECTURE, "--out", str(out), "--no-video", "--quiet"]) == 0
-    assert capsys.readouterr().err == ""
-    # With video: the MP4 and final.png are fresh; the GIF (render.gif is false) and the
-    # old snapshot are not.
+    assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*")) == [
+        ".sandbox-outputs", "notes.txt", "summary.json", "trajectory.csv"]
+    assert (out / "notes.txt").read_bytes() == b"old"  # not a sandbox output: left alone
     _fake_render(monkeypatch)
-    assert main(["run", LECTURE, "--out", str(out)]) == 0
-    assert capsys.readouterr().err.splitlines() == [
-        f"sandbox: note: {out / 'video.gif'} is from an earlier run (render.gif is false)",
-        f"sandbox: note: {out / 'snapshots' / 'snapshot_2s.png'} is from an earlier run (not in this run's render.snapshots)",
-    ]
-    assert (out / "video.mp4").read_bytes() == b"mp4"
+    assert main(["run", LECTURE, "--out", str(out), "--quiet"]) == 0
+    assert (out / ".sandbox-outputs").read_text().splitlines() == [
+        "snapshots/final.png", "summary.json", "trajectory.csv", "video.mp4"]
+    # A later run without video takes the video and the snapshots away with it.
+    (out / "snapshots" / "mine.txt").write_text("keep")
+    assert main(["run", LECTURE, "--out", str(out), "--no-video", "--quiet"]) == 0
+    assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*")) == [
+        ".sandbox-outputs", "notes.txt", "snapshots", "snapshots/mine.txt", "summary.json", "trajectory.csv"]
+    assert capsys.readouterr().err == ""
 
 
-def test_a_clean_folder_gets_no_notes(tmp_path, capsys):
+def test_a_failed_run_leaves_the_earlier_run_whole(tmp_path, monkeypatch, capsys):
+    import sandbox.render
+
+    out = tmp_path / "o"
+    _fake_render(monkeypatch)
+    assert main(["run", LECTURE, "--out", str(out), "--quiet"]) == 0
+    before = {p.relative_to(out).as_posix(): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+    def full_disk(trajectory, folder, **kwargs):
+        raise OSError(28, "No space left on device", str(folder / "final.png"))
+
+    monkeypatch.setattr(sandbox.render, "write_snapshots", full_disk)
+    # Another scenario: its CSV would differ, and must not land beside the earlier video.
+    assert main(["run", "lecture-translation", "--out", str(out), "--quiet"]) == 2
+    assert capsys.readouterr().err == f"sandbox: cannot write {out / 'snapshots' / 'final.png'}: No space left on device\n"
+    after = {p.relative_to(out).as_posix(): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert after == before
+
+
+def test_a_second_run_into_a_busy_folder_is_refused(tmp_path, capsys):
+    import fcntl
+    import os
+
+    out = tmp_path / "o"
+    out.mkdir()
+    fd = os.open(out, os.O_RDONLY)
+    fcntl.flock(fd, fcntl.LOCK_EX)  # what a run in progress holds
+    try:
+        assert main(["run", LECTURE, "--out", str(out), "--no-video"]) == 2
+    finally:
+        os.close(fd)
+    assert capsys.readouterr().err == (
+        f"sandbox: {out}: another sandbox run is writing to this folder; wait for it to finish or pick another --out\n")
+    assert list(out.iterdir()) == []
+    assert main(["run", LECTURE, "--out", str(out), "--no-video", "--quiet"]) == 0  # free again
+
+
+def test_a_clean_folder_gets_no_warnings(tmp_path, capsys):
     assert main(["run", LECTURE, "--out", str(tmp_path / "o"), "--no-video"]) == 0
     assert capsys.readouterr().err == ""
 
@@ -308,3 +342,4 @@ def test_an_output_name_taken_by_a_folder_names_that_output(tmp_path, capsys):
     assert main(["run", LECTURE, "--out", str(tmp_path), "--no-video"]) == 2
     assert capsys.readouterr().err.strip() == f"sandbox: cannot write {tmp_path / 'trajectory.csv'}: Is a directory"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["trajectory.csv"]  # no temporary file left
+    assert list((tmp_path / "trajectory.csv").iterdir()) == []
