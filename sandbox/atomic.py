@@ -66,7 +66,12 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     os.close(fd)
     tmp = Path(name)
     try:
-        yield tmp
+        try:
+            yield tmp
+        except OSError as err:
+            if err.filename in (None, name):  # a write to the temporary file: name the output
+                raise _about(err, final) from None
+            raise
         # mkstemp makes the file private (0600); outputs are ordinary files for a person
         # or a web server to read, so give them the mode open() would have.
         if tmp.exists():
@@ -253,7 +258,10 @@ def _commit(folder: RunFolder, earlier_outputs: Sequence[str]) -> None:
             os.replace(staging / rel, target)
     except OSError as err:
         raise _about(err, Path(err.filename) if err.filename else final) from None
-    write_text_atomic(final / MANIFEST, "".join(f"{rel}\n" for rel in new))
+    # The run is in place now; if this last write fails (the disk just filled up), the
+    # union written above still names every file, which is all the next run needs.
+    with contextlib.suppress(OSError):
+        write_text_atomic(final / MANIFEST, "".join(f"{rel}\n" for rel in new))
 
 
 def _remove_empty_parents(folder: Path, top: Path) -> None:
