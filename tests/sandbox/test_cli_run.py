@@ -260,7 +260,7 @@ def test_a_run_replaces_the_earlier_runs_outputs_and_nothing_else(tmp_path, monk
     out = tmp_path / "o"
     (out / "snapshots").mkdir(parents=True)
     # A folder from before manifests: every sandbox output name is the earlier run's.
-    for name in ("video.mp4", "video.gif", "snapshots/final.png", "snapshots/snapshot_2s.png", "notes.txt"):
+    for name in ("video.mp4", "video.gif", "plots.png", "snapshots/final.png", "snapshots/snapshot_2s.png", "notes.txt"):
         (out / name).write_bytes(b"old")
     assert main(["run", LECTURE, "--out", str(out), "--no-video", "--quiet"]) == 0
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*")) == [
@@ -269,8 +269,8 @@ def test_a_run_replaces_the_earlier_runs_outputs_and_nothing_else(tmp_path, monk
     _fake_render(monkeypatch)
     assert main(["run", LECTURE, "--out", str(out), "--quiet"]) == 0
     assert (out / ".sandbox-outputs").read_text().splitlines() == [
-        "snapshots/final.png", "summary.json", "trajectory.csv", "video.mp4"]
-    # A later run without video takes the video and the snapshots away with it.
+        "plots.png", "snapshots/final.png", "summary.json", "trajectory.csv", "video.mp4"]
+    # A later run without video takes the video, the plots and the snapshots away with it.
     (out / "snapshots" / "mine.txt").write_text("keep")
     assert main(["run", LECTURE, "--out", str(out), "--no-video", "--quiet"]) == 0
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*")) == [
