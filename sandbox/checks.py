@@ -1,9 +1,13 @@
-"""Checks on numbers handed to the Python API (configs built in a notebook, not read from a
-file: the scenario loader has already checked those, with key paths).
+"""The one number check, and the one way a number is written in a message.
 
-They accept Python and numpy numbers, refuse bools and text, and raise ValueError naming
-what was wrong and what was received.
+`number_problem` says what is wrong with a value as a bounded number (the scenario
+models check every number of a file through it); `finite_number` and `positive_number`
+check numbers handed to the Python API (configs built in a notebook), raising ValueError
+naming what was wrong and what was received. They accept Python and numpy numbers and
+refuse bools and text.
 
+>>> number_problem(1.5, ge=-1, le=1), number_problem(0, gt=0), number_problem("x")
+('must be within [-1, 1]', 'must be > 0', 'must be a number')
 >>> positive_number(np.float32(2.5), "robot mass")
 2.5
 >>> finite_number(float("nan"), "commands[0].forward")
@@ -24,16 +28,57 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
 
 
+def fmt_number(x: float) -> str:
+    """A number for a message: integers without a point, others to 4 significant places.
+
+    >>> fmt_number(72.0), fmt_number(0.004166), fmt_number(1e-300)
+    ('72', '0.004166', '1e-300')
+    """
+    if math.isfinite(x) and float(x).is_integer():
+        return str(int(x))
+    return f"{x:.4g}"
+
+
+def bounds_text(gt=None, ge=None, lt=None, le=None) -> str:
+    """"within [a, b)", "> a", "<= b", ...: the bounds as a message states them."""
+    low = f"({fmt_number(gt)}" if gt is not None else f"[{fmt_number(ge)}" if ge is not None else None
+    high = f"{fmt_number(lt)})" if lt is not None else f"{fmt_number(le)}]" if le is not None else None
+    if low and high:
+        return f"within {low}, {high}"
+    if low:
+        return f"{'>' if gt is not None else '>='} {low[1:]}"
+    return f"{'<' if lt is not None else '<='} {high[:-1]}"
+
+
+def number_problem(value: Any, *, gt=None, ge=None, lt=None, le=None, integer: bool = False) -> str | None:
+    """What is wrong with `value` as a (finite, integer if asked) number within the bounds:
+    "must be ...", or None when nothing is."""
+    if integer and (isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer))):
+        return "must be an integer"
+    if not _is_number(value):
+        return "must be a number"
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        return "must be a finite number"
+    if (gt is not None and not number > gt) or (ge is not None and not number >= ge) or (
+        lt is not None and not number < lt) or (le is not None and not number <= le):  # fmt: skip
+        return "must be " + bounds_text(gt, ge, lt, le)
+    return None
+
+
 def finite_number(value: Any, what: str) -> float:
     """`value` as a float, or ValueError "WHAT must be a finite number, got VALUE"."""
-    if not _is_number(value) or not math.isfinite(value):
+    if number_problem(value):
         raise ValueError(f"{what} must be a finite number, got {value!r}")
     return float(value)
 
 
 def positive_number(value: Any, what: str, unit: str = "") -> float:
     """`value` as a float > 0, or ValueError "WHAT must be a positive number[ of UNIT], got VALUE"."""
-    if not _is_number(value) or not math.isfinite(value) or value <= 0:
+    if number_problem(value, gt=0):
         of = f" of {unit}" if unit else ""
         raise ValueError(f"{what} must be a positive number{of}, got {value!r}")
     return float(value)

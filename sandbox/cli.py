@@ -39,6 +39,8 @@ from sandbox.scenario import (
     layer_problems,
     load_scenario,
     parse_set_option,
+    scenario_files,
+    update_expectations,
 )
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2  # 130 and 143: sandbox.interrupt.exit_code
@@ -407,36 +409,6 @@ def _clean_warnings():
 # ----------------------------------------------------------------------------- check / validate
 
 
-def scenario_files(paths: Sequence[str]) -> list[Path]:
-    """The scenario files named by `paths`: files as given, folders' .toml files (recursively, sorted)."""
-    files: list[Path] = []
-    problems = []
-    for text in paths:
-        path = Path(text)
-        if path.is_dir():
-            found = sorted(path.rglob("*.toml"))
-            if not found:
-                problems.append(Problem(text, "", "folder holds no .toml scenario files"))
-            files.extend(found)
-        elif path.is_file():
-            files.append(path)
-        else:
-            bundled = bundled_scenarios()
-            if text in bundled:
-                files.append(bundled[text])
-            else:
-                problems.append(Problem(text, "", "no such file or folder"))
-    if problems:
-        raise ScenarioError(problems)
-    seen: set[Path] = set()
-    unique = []
-    for f in files:
-        if f.resolve() not in seen:
-            seen.add(f.resolve())
-            unique.append(f)
-    return unique
-
-
 def _load_all(files: Sequence[Path]) -> list[ScenarioConfig]:
     configs, problems = [], []
     for path in files:
@@ -562,48 +534,6 @@ def _status(c: _Checked) -> str:
     if c.invalid:
         return f"error: {c.invalid}"
     return c.error or "ran; no [[expect]] blocks"
-
-
-def _rounded(value: float) -> float | int:
-    # 4 decimals: well below any sensible tolerance in in/ft/m/cm/mm and deg/rad.
-    v = round(float(value), 4)
-    return int(v) if v.is_integer() else v
-
-
-def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) -> int:
-    """Write the measured values of `results` into a file's [[expect]] blocks, keeping
-    everything else as written (the caller picks which results: `check --update` passes
-    the failed ones, `--update-all` every one).
-
-    Angles are written as the expected value plus the wrapped error, so a golden heading
-    stays near the number the file had rather than jumping by whole turns. Returns how
-    many values changed (0: the file is untouched).
-    """
-    import tomlkit
-
-    from sandbox.atomic import write_text_atomic
-
-    path = Path(path)
-    text = path.read_text(encoding="utf-8")
-    doc = tomlkit.parse(text)
-    blocks = doc["expect"]
-    changed = 0
-    for r in results:
-        block = blocks[r.index]
-        old = block.get(r.key)
-        value = _rounded(r.expected + r.error)
-        if old is not None and not isinstance(old, bool) and old == value:
-            continue  # leave the file's own spelling of the number (24.0, 2.5e1) alone
-        new = tomlkit.item(value)
-        trivia = getattr(old, "trivia", None)
-        if trivia is not None:
-            new.trivia.comment_ws = trivia.comment_ws
-            new.trivia.comment = trivia.comment
-        block[r.key] = new
-        changed += 1
-    if changed:
-        write_text_atomic(path, tomlkit.dumps(doc))
-    return changed
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:

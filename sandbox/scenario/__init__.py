@@ -1,0 +1,78 @@
+"""Scenario files: TOML in a person's units -> a validated, SI `ScenarioConfig`.
+
+The format is declared once, as pydantic models in the file's own units
+(`sandbox.scenario.model`); everything else derives from them: the SI config (one
+conversion, `convert`), the cross-field checks on that config (`checks`), the wording of
+every problem with did-you-mean from the models' field names (`problems`), the JSON Schema
+editors use (`sandbox schema`) and the README's key table. Every problem in a file is
+reported at once, as ``FILE: key.path: what is wrong (got VALUE)``; the cross-field checks
+run on every part that read cleanly.
+
+    >>> cfg = load_scenario_text('''
+    ... [robot]
+    ... start = { x = 24, y = 36, heading = 90 }
+    ... [[commands]]
+    ... wait = 2
+    ... ''', source="mini.toml")
+    >>> round(cfg.robot.start.x, 4), round(cfg.robot.start.theta, 4), cfg.end_time
+    (0.6096, 1.5708, 2.0)
+    >>> load_scenario_text('[[commands]]\\npower = [0, 1.5, 0, 0]\\nduration = 1', source="demo.toml")
+    Traceback (most recent call last):
+    ...
+    sandbox.scenario.problems.ScenarioError: demo.toml: commands[0].power[1]: must be within [-1, 1] (got 1.5)
+
+Adding a key is two lines:
+
+1. one model field in `model.py`, in the file's units, with its bounds and a description::
+
+       class Robot(Table):
+           ...
+           track_slip: Annotated[float, Num(ge=0, le=1)] = Field(0, description="Rollers' slip ratio")
+
+   `Num` is the one number check (finite, bounds, `integer`, a `cap` such as MAX_SECONDS);
+   `choice(...)` a fixed set of words, `plain_name(...)`, `Check(test)` anything else; a
+   new table is a `Table` subclass (set `_inline = True` for an inline table);
+2. one conversion line in `convert.py`, where the SI config is built:
+   ``track_slip=_given(r, "track_slip", base.track_slip)`` (or ``si.length(r, key, default_si)``
+   / ``si.angle(...)`` for a length or an angle), plus the field on the config dataclass.
+
+A check across fields goes in `checks.config_problems`. Then `sandbox schema` rewrites
+`assets/scenario.schema.json` and the README table (tests fail until you do).
+"""
+
+from sandbox.config import MAX_SECONDS
+from sandbox.scenario.convert import parse_scenario
+from sandbox.scenario.files import (
+    DEFAULT_SCENARIO,
+    bundled_scenarios,
+    load_scenario,
+    load_scenario_text,
+    read_scenario_data,
+    resolve_scenario,
+    scenario_files,
+    update_expectations,
+)
+from sandbox.scenario.model import expectation_keys, layer_problems, quantity_kind
+from sandbox.scenario.overrides import apply_overrides, parse_set_option
+from sandbox.scenario.problems import Problem, ScenarioError, show
+
+__all__ = [
+    "DEFAULT_SCENARIO",
+    "MAX_SECONDS",
+    "Problem",
+    "ScenarioError",
+    "apply_overrides",
+    "bundled_scenarios",
+    "expectation_keys",
+    "layer_problems",
+    "load_scenario",
+    "load_scenario_text",
+    "parse_scenario",
+    "parse_set_option",
+    "quantity_kind",
+    "read_scenario_data",
+    "resolve_scenario",
+    "scenario_files",
+    "show",
+    "update_expectations",
+]

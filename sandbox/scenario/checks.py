@@ -1,0 +1,175 @@
+"""Checks across fields, on the SI config: what no single key can be wrong about alone.
+
+The footprint inside the field and clear of obstacles, obstacles inside the field, goto
+targets, snapshot and expectation times, name clashes, rates, motor currents. Lengths in
+messages are in the config's units. `skip` names the parts of a file that did not read
+(their checks would only repeat the problem), so every check runs on what did.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from kinematics import Transform
+from sandbox import geometry
+from sandbox.checks import fmt_number
+from sandbox.config import MAX_SECONDS, GotoCommand, Obstacle, ScenarioConfig
+from sandbox.scenario.model import expectation_keys
+from sandbox.scenario import problems
+from sandbox.scenario.problems import LAST, path_text, show
+
+CROSS = (problems.CROSS,)
+
+
+def spelt(x: float) -> float | int:
+    """A number as the file most likely spelt it: 3 for 3.0, else in full."""
+    return int(x) if float(x).is_integer() and abs(x) < 1e16 else float(x)
+
+
+def got(x: float) -> str:
+    return show(spelt(x))
+
+
+def polygon_problem(points: Sequence[Sequence[float]]) -> tuple[tuple[Any, ...], str] | None:
+    """(where, message) if a polygon's vertices are not a convex outline with an area."""
+    pts = [(float(x), float(y)) for x, y in points]
+    shown = [[spelt(x), spelt(y)] for x, y in pts]
+    hull = geometry.convex_hull(pts)
+    if len(hull) < 3 or geometry.area(hull) <= 1e-12:
+        return (), f"vertices must enclose an area (got {show(shown)})"
+    # pymunk collides with the convex hull of the points; a concave outline would be
+    # drawn one way and hit another, so say so instead.
+    for i, vertex in enumerate(pts):
+        if not geometry.on_hull(vertex, hull):
+            return (i,), ("makes the polygon concave; pymunk collides with the convex hull, so split the shape "
+                          f"into convex obstacles (got {show(shown[i])})")  # fmt: skip
+    return None
+
+
+def outline(ob: Obstacle) -> tuple[str, Any]:
+    """("poly", field-frame vertices) or ("circle", (x, y, r)), SI."""
+    if ob.shape == "circle":
+        return "circle", (ob.x, ob.y, ob.radius)
+    field_from_obstacle = Transform.from_pose(ob.x, ob.y, ob.heading)
+    return "poly", [(float(x), float(y)) for x, y in field_from_obstacle @ np.array(ob.local_vertices(), dtype=float).reshape(-1, 2)]
+
+
+def config_problems(
+    cfg: ScenarioConfig, skip: Iterable[str] = (), index: Mapping[str, Sequence[int]] | None = None
+) -> list[tuple[tuple[Any, ...], str, tuple[Any, ...]]]:
+    """(key path, message, where it sorts) for every cross-field problem of `cfg`.
+
+    `index` maps "field.obstacles" (or "expect") to each entry's place in the file, when
+    entries that did not read were left out of `cfg`.
+    """
+    skip = frozenset(skip)
+    index = index or {}
+    u = cfg.units
+    out: list[tuple[tuple[Any, ...], str, tuple[Any, ...]]] = []
+
+    def add(loc, message, anchor=None):
+        out.append((tuple(loc), message, tuple(anchor or loc)))
+
+    def at(kind: str, k: int) -> int:
+        return index[kind][k] if kind in index else k
+
+    def length(si: float) -> str:
+        return f"{fmt_number(round(u.length_from_si(si), 4))} {u.length}"
+
+    def xy(x: float, y: float) -> str:
+        return f"x = {fmt_number(round(u.length_from_si(x), 4))}, y = {fmt_number(round(u.length_from_si(y), 4))}"
+
+    sim, robot, half = cfg.sim, cfg.robot, cfg.field.size / 2
+    if "sim" not in skip and sim.control_hz > sim.physics_hz:
+        add(("sim", "control_hz"), f"must not exceed sim.physics_hz = {fmt_number(sim.physics_hz)} (got {fmt_number(sim.control_hz)})")
+    seen: dict[str, str] = {}
+    for k, ob in enumerate(cfg.field.obstacles):
+        loc = ("field", "obstacles", at("field.obstacles", k))
+        if ob.name in seen:
+            add((*loc, "name"), f"already used by {seen[ob.name]} (got {show(ob.name)})")
+        elif ob.name:
+            seen[ob.name] = path_text(loc)
+        if "field" not in skip:
+            kind, geom = outline(ob)
+            reach = max(abs(geom[0]), abs(geom[1])) + geom[2] if kind == "circle" else max(max(map(abs, p)) for p in geom)
+            if reach > half + 1e-9:
+                add(loc, f"obstacle reaches outside the field (walls at ±{length(half)}) (got {xy(ob.x, ob.y)})", (*loc, LAST))
+    motor = robot.motor
+    if "robot" not in skip and motor.free_current >= motor.stall_current:
+        add(("robot", "motor", "free_current"),
+            f"must be below stall_current = {fmt_number(motor.stall_current)} A (got {fmt_number(motor.free_current)})")  # fmt: skip
+    points_seen: dict[str, str] = {}
+    for k, p in enumerate(cfg.points):
+        if p.name in points_seen:
+            add(("points", k, "name"), f"already used by {points_seen[p.name]} (got {show(p.name)})")
+            skip |= {"points"}
+        points_seen.setdefault(p.name, f"points[{k}]")
+
+    timeline = cfg.timeline_end
+    if "commands" not in skip and cfg.duration is None and "duration" not in skip and timeline > MAX_SECONDS:
+        add(("commands",), f"the timeline lasts {fmt_number(timeline)} s; a run is at most {fmt_number(MAX_SECONDS)} s", CROSS)
+    if "commands" not in skip and not cfg.commands and cfg.duration is None and "duration" not in skip:
+        add(("commands",), "nothing to run: add at least one [[commands]] entry or a duration", CROSS)
+    if cfg.duration is not None and "sim" not in skip and cfg.duration * sim.physics_hz < 1 - 1e-9:
+        add(("duration",), f"must be at least one physics step, 1/physics_hz = {1 / sim.physics_hz:.3g} s (got {got(cfg.duration)})", CROSS)
+    end_known = "duration" not in skip and (cfg.duration is not None or "commands" not in skip)
+    if "render.snapshots" not in skip and end_known:
+        for i, when in enumerate(cfg.render.snapshots):
+            if when != "end" and when > cfg.end_time + 1e-9:
+                add(("render", "snapshots", i), f"must be within the run, 0 to {fmt_number(cfg.end_time)} s (got {fmt_number(when)})", CROSS)
+
+    start = robot.start
+    start_got = (f"{{ {xy(start.x, start.y)}, heading = {fmt_number(round(u.angle_from_si(start.theta), 4))} }}")
+    corners = outline(Obstacle(x=start.x, y=start.y, heading=start.theta, width=robot.length, height=robot.width))[1]
+    if "field" not in skip and "robot" not in skip:
+        if max(max(abs(cx), abs(cy)) for cx, cy in corners) > half + 1e-9:
+            add(("robot", "start"), f"the robot's {length(robot.length)} x {length(robot.width)} footprint, turned to its "
+                f"heading, reaches outside the field (walls at ±{length(half)}) (got {start_got})", CROSS)  # fmt: skip
+        for i, c in enumerate(cfg.commands if "commands" not in skip else ()):
+            if isinstance(c, GotoCommand) and max(abs(c.x), abs(c.y)) > half:
+                add(("commands", i, "goto"), f"target lies outside the field (walls at ±{length(half)}) (got {xy(c.x, c.y)})", CROSS)
+    for k, ob in enumerate(cfg.field.obstacles if "robot" not in skip else ()):
+        kind, geom = outline(ob)
+        hit = geometry.polygon_circle_overlap(corners, *geom) if kind == "circle" else geometry.polygons_overlap(corners, geom)
+        if hit:
+            label = f'"{ob.name}"' if ob.name else path_text(("field", "obstacles", at("field.obstacles", k)))
+            add(("robot", "start"), f"the robot's footprint overlaps obstacle {label} at the start (got {start_got})", CROSS)
+    taken = set(expectation_keys([p.name for p in cfg.points]))
+    for k, ob in enumerate(cfg.field.obstacles if "points" not in skip else ()):
+        clash = sorted(taken & {f"{ob.name}_x", f"{ob.name}_y", f"{ob.name}_heading"}) if ob.name else []
+        if clash:
+            add(("field", "obstacles", at("field.obstacles", k), "name"),
+                f'would make "{clash[0]}" ambiguous in [[expect]] and the CSV; pick another name (got {show(ob.name)})', CROSS)  # fmt: skip
+
+    end = run_end(cfg, skip)
+    for k, e in enumerate(cfg.expect):
+        loc = ("expect", at("expect", k))
+        if "expect.at" not in skip and expect_at_problem(e.at, end):
+            add((*loc, "at"), expect_at_problem(e.at, end))
+        if not e.targets:
+            add(loc, "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
+                "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading", (*loc, LAST))  # fmt: skip
+    return out
+
+
+def run_end(cfg: ScenarioConfig, skip: Iterable[str] = ()) -> float:
+    """The run's end as far as it is known (0: not known)."""
+    return cfg.duration if cfg.duration is not None else cfg.timeline_end if "commands" not in skip else 0.0
+
+
+def expect_at_problem(when: Any, end: float) -> str | None:
+    if when != "end" and end > 0 and when > end + 1e-9:
+        return f"must be within the run, [0, {fmt_number(end)}] s (got {show(when)})"
+    return None
+
+
+def check_config(cfg: ScenarioConfig) -> None:
+    """ValueError listing every cross-field problem of a config built in Python."""
+    found = config_problems(cfg)
+    if found:
+        raise ValueError("\n".join(f"{cfg.source}: {path_text(loc)}: {message}" for loc, message, _ in found))
+
+

@@ -1,0 +1,259 @@
+"""The one place where file units become SI and presets are merged: `Scenario` -> `ScenarioConfig`.
+
+A key the file leaves out takes the SI default (the preset's, or the config's); one it
+gives converts from the file's `[units]`. `parse_scenario` runs the whole way, from a
+parsed TOML document to a checked config or a `ScenarioError` listing every problem.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from kinematics import Pose
+from sandbox import config as c
+from sandbox import geometry
+from sandbox.config import LAYERS
+from sandbox.scenario import model as m
+from sandbox.checks import number_problem
+from sandbox.scenario.checks import config_problems, expect_at_problem, run_end
+from sandbox.scenario.problems import SET_SOURCE, Located, Problem, ScenarioError, path_text, show, translate, walk
+
+
+class _Units:
+    """Reads a table's values in SI: given in the file's units, or an SI default."""
+
+    def __init__(self, units: c.Units):
+        self.u = units
+
+    def length(self, table: BaseModel | None, key: str, default_si: float) -> float:
+        given = table is not None and key in table.model_fields_set
+        # A default goes out to the file's units and back, as the first loader did: bit for bit the same runs.
+        return self.u.length_to_si(getattr(table, key) if given else self.u.length_from_si(default_si))
+
+    def angle(self, table: BaseModel | None, key: str, default_si: float) -> float:
+        given = table is not None and key in table.model_fields_set
+        return self.u.angle_to_si(getattr(table, key) if given else self.u.angle_from_si(default_si))
+
+
+def _given(table: BaseModel, key: str, default: Any) -> Any:
+    return getattr(table, key) if key in table.model_fields_set else default
+
+
+def _robot(r: m.Robot, si: _Units) -> c.RobotConfig:
+    from sandbox import presets  # imported late: it reads the preset files
+
+    base = presets.robot_preset(r.preset) if r.preset is not None else c.RobotConfig()
+    motor_base = presets.motor_preset(r.motor.preset) if r.motor.preset is not None else base.motor
+    mt = r.motor
+    numbers = ("free_speed_rpm", "stall_torque", "stall_current", "free_current", "voltage")
+    # Numbers given without a preset make a motor of the file's own: naming it after the
+    # default preset would blame that motor in messages about this one.
+    own = mt.preset is None and any(k in mt.model_fields_set for k in numbers)
+    motor = replace(motor_base, name=_given(mt, "name", mt.preset or ("custom" if own else motor_base.name)),
+                    **{k: float(_given(mt, k, getattr(motor_base, k))) for k in numbers})  # fmt: skip
+    camera = base.camera
+    if "camera" in r.model_fields_set:
+        cam, d = r.camera, base.camera or c.CameraConfig()
+        camera = c.CameraConfig(x=si.length(cam, "x", d.x), y=si.length(cam, "y", d.y), heading=si.angle(cam, "heading", d.heading),
+                                fov=si.angle(cam, "fov", d.fov), range=si.length(cam, "range", d.range))  # fmt: skip
+    lengths = {k: si.length(r, k, getattr(base, k)) for k in ("length", "width", "wheel_radius", "half_track", "half_wheelbase")}
+    start = r.start
+    return replace(
+        base, **lengths, name=_given(r, "name", r.preset or base.name), mass=float(_given(r, "mass", base.mass)),
+        friction=float(_given(r, "friction", base.friction)), zero_power=_given(r, "zero_power", base.zero_power),
+        battery_voltage=_given(r, "battery_voltage", base.battery_voltage), encoder_cpr=_given(r, "encoder_cpr", base.encoder_cpr),
+        encoder_noise=si.angle(r, "encoder_noise", base.encoder_noise), motor=motor, camera=camera,
+        start=Pose(si.length(start, "x", 0.0), si.length(start, "y", 0.0), si.angle(start, "heading", 0.0)),
+    )  # fmt: skip
+
+
+def _obstacle(o: m.Box | m.Circle | m.Polygon, si: _Units) -> c.Obstacle:
+    d = c.Obstacle()
+    size = {"box": ("width", "height"), "circle": ("radius",)}.get(o.shape, ())
+    points = ()
+    if isinstance(o, m.Polygon):
+        # Kept in hull order (counter-clockwise, no repeats), so what is drawn is what collides
+        # even when the file lists the corners crossing over.
+        points = tuple(geometry.convex_hull([(si.u.length_to_si(x), si.u.length_to_si(y)) for x, y in o.points]))
+    return c.Obstacle(shape=o.shape, x=si.length(o, "x", 0.0), y=si.length(o, "y", 0.0), heading=si.angle(o, "heading", 0.0),
+                      points=points, movable=o.movable, mass=float(_given(o, "mass", d.mass)),
+                      floor_friction=float(_given(o, "friction", d.floor_friction)), name=o.name,
+                      **{k: si.length(o, k, 0.0) for k in size})  # fmt: skip
+
+
+def _tolerance(si: _Units, tol: m.Tolerance | None, position: float, heading: float) -> tuple[float, float]:
+    if tol is None:
+        return position, heading
+    return si.length(tol, "position", position), si.angle(tol, "heading", heading)
+
+
+def _command(cmd: Any, si: _Units) -> c.Command:
+    if isinstance(cmd, m.WaitCommand):
+        return c.WaitCommand(duration=cmd.wait)
+    if isinstance(cmd, m.PowerCommand):
+        return c.PowerCommand(powers=tuple(cmd.power), duration=cmd.duration)
+    if isinstance(cmd, m.DriveCommand):
+        a = cmd.drive
+        return c.DriveCommand(forward=float(_given(a, "forward", 0.0)), strafe=float(_given(a, "strafe", 0.0)),
+                              turn=float(_given(a, "turn", 0.0)), frame=cmd.frame or a.frame or "robot",
+                              duration=cmd.duration if cmd.duration is not None else a.duration)  # fmt: skip
+    a, d = cmd.goto, c.GotoCommand(0.0, 0.0, 0.0)
+    tol = cmd.tolerance if cmd.tolerance is not None else a.tolerance
+    timeout = cmd.timeout if cmd.timeout is not None else a.timeout
+    position, heading = _tolerance(si, tol, d.position_tolerance, d.heading_tolerance)
+    return c.GotoCommand(x=si.length(a, "x", 0.0), y=si.length(a, "y", 0.0), heading=si.angle(a, "heading", 0.0),
+                         timeout=d.timeout if timeout is None else timeout, position_tolerance=position, heading_tolerance=heading)
+
+
+def _render(r: m.Render) -> c.RenderConfig:
+    d = c.RenderConfig()
+    layers = r.layers
+    if isinstance(layers, str):
+        layers = [v.strip() for v in layers.split(",") if v.strip()]
+    snapshots = [r.snapshots] if isinstance(r.snapshots, str) else r.snapshots
+    return c.RenderConfig(
+        width=_given(r, "width", d.width), fps=float(_given(r, "fps", d.fps)), gif=r.gif,
+        layers=d.layers if layers is None else tuple(layer for layer in LAYERS if layer in layers),
+        snapshots=d.snapshots if snapshots is None else tuple(s if s == "end" else float(s) for s in snapshots),
+    )  # fmt: skip
+
+
+def _expect(e: m.Expect, si: _Units, keys: tuple[str, ...]) -> c.Expectation:
+    d = c.Expectation()
+    position, heading = _tolerance(si, e.tolerance, d.position, d.heading)
+    values = {**{k: getattr(e, k) for k in e.model_fields_set if k in m.POSE_KEYS + m.ODOMETRY_KEYS}, **(e.model_extra or {})}
+    targets = tuple(
+        (k, si.u.length_to_si(values[k]) if m.quantity_kind(k) in ("length", "speed") else si.u.angle_to_si(values[k]))
+        for k in keys if k in values
+    )
+    return c.Expectation(at=e.at if e.at == "end" else float(e.at), targets=targets, position=position, heading=heading)
+
+
+def to_config(s: m.Scenario, source: str, name: str, obstacle_names: Iterable[str] = ()) -> c.ScenarioConfig:
+    """The SI config of a validated file."""
+    si = _Units(c.Units(length=s.units.length, angle=s.units.angle))
+    sim = c.SimConfig()
+    physics = float(_given(s.sim, "physics_hz", sim.physics_hz))
+    # Unset, the control rate is 50 Hz, or the physics rate if that is lower.
+    control = float(_given(s.sim, "control_hz", min(sim.control_hz, physics)))
+    field = c.FieldConfig(size=si.length(s.field, "size", c.FieldConfig().size), walls=s.field.walls,
+                          obstacles=tuple(_obstacle(o, si) for o in s.field.obstacles))  # fmt: skip
+    points = tuple(c.TrackedPoint(p.name, si.length(p, "x", 0.0), si.length(p, "y", 0.0)) for p in s.points)
+    keys = m.expectation_keys([p.name for p in points], dict.fromkeys(obstacle_names))
+    return c.ScenarioConfig(
+        name=_given(s, "name", name), description=s.description, source=source, duration=s.duration, seed=s.seed,
+        units=si.u, sim=c.SimConfig(physics_hz=physics, control_hz=control), field=field, robot=_robot(s.robot, si),
+        points=points, commands=tuple(_command(x, si) for x in s.commands), render=_render(s.render),
+        expect=tuple(_expect(e, si, keys) for e in s.expect),
+    )  # fmt: skip
+
+
+# ----------------------------------------------------------------------------- the whole way
+
+_LISTS = {("field", "obstacles"): "field.obstacles", ("points",): "points", ("commands",): "commands", ("expect",): "expect"}
+
+
+def _drop(doc: Any, parts: tuple[str | int, ...]) -> None:
+    for p in parts[:-1]:
+        doc = doc.get(p) if isinstance(doc, Mapping) else doc[p] if isinstance(doc, list) and p < len(doc) else None
+    if isinstance(doc, dict):
+        doc.pop(parts[-1], None)
+
+
+def _salvage(data: dict[str, Any], found: list[Located]) -> tuple[dict[str, Any], set[str], dict[str, list[int]]]:
+    """`data` without the parts that did not read, the parts to skip in the cross-field checks,
+    and the file's index of each list entry kept."""
+    doc, skip, dropped = copy.deepcopy(data), set(), {name: set() for name in _LISTS.values()}
+    for f in found:
+        parts = f.parts
+        entry = next(((name, len(pre)) for pre, name in _LISTS.items() if parts[: len(pre)] == pre and len(parts) > len(pre)), None)
+        if f.kind == "extra_forbidden" and (entry is None or len(parts) > entry[1] + 1):
+            _drop(doc, parts)  # an unknown key spoils nothing else
+        elif entry is not None and isinstance(parts[entry[1]], int):
+            dropped[entry[0]].add(parts[entry[1]])
+            skip |= {entry[0]} - {"field.obstacles", "expect"}
+        else:
+            # [field] and [render] keys each matter to one check; any other table's, to all of its.
+            spoils = {"field": "field", "field.size": "field", "render.snapshots": "render.snapshots"}
+            skip.add(spoils.get(path_text(parts[:2]), "") if parts[0] in ("field", "render") else str(parts[0]))
+            _drop(doc, parts[:2])
+    index = {}
+    for pre, name in _LISTS.items():
+        node = doc.get("field") if len(pre) == 2 else doc
+        items = node.get(pre[-1]) if isinstance(node, Mapping) else None
+        if isinstance(items, list):
+            index[name] = [i for i in range(len(items)) if i not in dropped[name]]
+            node[pre[-1]] = [items[i] for i in index[name]]
+    return doc, skip, index
+
+
+def _obstacle_names(data: Mapping[str, Any]) -> list[str]:
+    """Plain names of the file's obstacles, even those with other errors, so [[expect]] keys naming them still read."""
+    field = data.get("field")
+    obs = field.get("obstacles") if isinstance(field, Mapping) else None
+    return [o["name"] for o in obs if isinstance(o, Mapping) and isinstance(o.get("name"), str)
+            and re.fullmatch(m.PLAIN_NAME, o["name"])] if isinstance(obs, list) else []  # fmt: skip
+
+
+def _point_names(data: Mapping[str, Any]) -> list[str]:
+    """The file's tracked point names, if every point reads (else none: [[expect]] may not name them)."""
+    try:
+        names = [m.Point.model_validate({k: v for k, v in p.items() if k in m.Point.model_fields}).name for p in data.get("points", [])]
+    except (ValidationError, TypeError, AttributeError):
+        return []
+    return names if len(set(names)) == len(names) else []
+
+
+def parse_scenario(data: Mapping[str, Any], source: str = "<memory>", *, set_paths: Iterable[str] = (),
+                   default_name: str | None = None) -> c.ScenarioConfig:  # fmt: skip
+    """A parsed TOML document (a dict) as a validated `ScenarioConfig`.
+
+    Raises `ScenarioError` listing every problem; nothing else for any input.
+    """
+    if not isinstance(data, Mapping):
+        raise ScenarioError(Problem(source, "", f"must be a TOML document (got {show(data)})"))
+    stem = default_name or (Path(source).stem if source and not source.startswith("<") else "untitled")
+    found: list[Located] = []
+    doc, skip, index = dict(data), set(), {}
+    names = _obstacle_names(data)
+    context = {"expect_keys": m.expectation_keys(_point_names(data), dict.fromkeys(names))}
+    try:
+        s: m.Scenario | None = m.Scenario.model_validate(doc, context=context)
+    except ValidationError as err:
+        found = translate(m.Scenario, err)
+        doc, skip, index = _salvage(dict(data), found)
+        try:
+            s = m.Scenario.model_validate(doc, context=context)
+        except ValidationError:  # pragma: no cover - what is left reads; if not, the checks wait
+            s = None
+    cfg = None
+    if s is not None:
+        cfg = to_config(s, source, stem, names)
+        for n, (loc, message, anchor) in enumerate(config_problems(cfg, skip | {"expect.at"}, index)):
+            found.append(Located(path_text(loc), message, (*walk(m.Scenario, anchor)[3], 1, n)))
+        # Each [[expect]] time against the run's end, as the file spells it, even in a block with other errors.
+        end = run_end(cfg, skip)
+        for k, e in enumerate(data.get("expect") if isinstance(data.get("expect"), list) else ()):
+            when = e.get("at", "end") if isinstance(e, Mapping) else "end"
+            if when != "end" and number_problem(when, ge=0) is None and expect_at_problem(when, end):
+                loc = ("expect", k, "at")
+                found.append(Located(path_text(loc), expect_at_problem(when, end), (*walk(m.Scenario, loc)[3], 1)))
+    if found:
+        found.sort(key=lambda f: f.order)
+        raise ScenarioError([Problem(_source(f.path, source, set_paths), f.path, f.message) for f in found])
+    return cfg
+
+
+def _source(path: str, source: str, set_paths: Iterable[str]) -> str:
+    for s in set_paths:
+        # The error is about the overridden key, or about a table the override changed.
+        if path and (path == s or path.startswith((s + ".", s + "[")) or s.startswith((path + ".", path + "["))):
+            return SET_SOURCE
+    return source

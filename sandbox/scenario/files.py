@@ -1,0 +1,168 @@
+"""Scenario files on disk: bundled names, reading, finding, and `check --update`'s rewriting."""
+
+from __future__ import annotations
+
+import difflib
+import os
+import re
+import tomllib
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from sandbox.assets import scenarios_dir
+from sandbox.scenario.convert import parse_scenario
+from sandbox.scenario.overrides import apply_overrides
+from sandbox.scenario.problems import Problem, ScenarioError
+
+DEFAULT_SCENARIO = "default"
+"""The bundled demo `sandbox run` plays with no arguments (`assets/scenarios/default.toml`)."""
+
+
+def bundled_scenarios() -> dict[str, Path]:
+    """Bundled scenario names (file stems) and their paths, sorted by name."""
+    folder = scenarios_dir()
+    if not folder.is_dir():
+        return {}
+    return {p.stem: p for p in sorted(folder.glob("*.toml"))}
+
+
+def resolve_scenario(path_or_name: str | os.PathLike[str]) -> tuple[Path, str]:
+    """The file to read and the name to show in errors, for a path or a bundled name."""
+    path = Path(path_or_name)
+    if path.is_file():
+        return path, str(path_or_name)
+    bundled = bundled_scenarios()
+    name = str(path_or_name)
+    stem = name[:-5] if name.endswith(".toml") else name
+    if os.sep not in name and "/" not in name and stem in bundled:
+        return bundled[stem], bundled[stem].name
+    close = difflib.get_close_matches(stem, list(bundled), n=1, cutoff=0.6)
+    hint = f'; did you mean the bundled "{close[0]}"?' if close else ""
+    if path.is_dir():
+        raise ScenarioError(Problem(name, "", "is a folder, not a scenario file"))
+    raise ScenarioError(Problem(name, "", f"no such file or bundled scenario{hint} (see `sandbox list`)"))
+
+
+def _toml_problem(source: str, err: tomllib.TOMLDecodeError) -> Problem:
+    msg = str(err)
+    m = re.search(r"\s*\(at line (\d+), column (\d+)\)\s*$", msg)
+    if m:
+        return Problem(source, f"line {m.group(1)}, column {m.group(2)}", f"invalid TOML: {msg[: m.start()]}")
+    m = re.search(r"\s*\(at end of document\)\s*$", msg)
+    if m:
+        return Problem(source, "end of file", f"invalid TOML: {msg[: m.start()]}")
+    return Problem(source, "", f"invalid TOML: {msg}")
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ScenarioError(_toml_problem(source, err)) from None
+
+
+def read_scenario_data(path_or_name: str | os.PathLike[str]) -> tuple[dict[str, Any], str, Path]:
+    """The TOML document of a scenario file or bundled name: (dict, display name, path)."""
+    path, source = resolve_scenario(path_or_name)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise ScenarioError(Problem(source, "", f"is not UTF-8 text ({err.reason} at byte {err.start})")) from None
+    except OSError as err:
+        raise ScenarioError(Problem(source, "", f"cannot be read ({err.strerror})")) from None
+    return parse_toml(text, source), source, path
+
+
+def load_scenario_text(text: str, source: str = "<memory>", overrides: Mapping[str, Any] | None = None):
+    """A scenario from TOML text; `source` names it in errors."""
+    data = parse_toml(text, source)
+    set_paths: tuple[str, ...] = ()
+    if overrides:
+        data, set_paths = apply_overrides(data, overrides)
+    return parse_scenario(data, source, set_paths=set_paths)
+
+
+def load_scenario(path_or_name: str | os.PathLike[str], overrides: Mapping[str, Any] | None = None):
+    """Read, override and validate a scenario file (a path, or a bundled scenario's name).
+
+    `overrides` maps dotted key paths (``"robot.mass"``, ``"commands[0].duration"``) to
+    values, as `--set` does; problems they cause name ``--set`` and the key.
+    """
+    data, source, path = read_scenario_data(path_or_name)
+    set_paths: tuple[str, ...] = ()
+    if overrides:
+        data, set_paths = apply_overrides(data, overrides)
+    return parse_scenario(data, source, set_paths=set_paths, default_name=path.stem)
+
+
+def scenario_files(paths: Sequence[str]) -> list[Path]:
+    """The scenario files named by `paths`: files as given, folders' .toml files (recursively, sorted)."""
+    files: list[Path] = []
+    problems = []
+    for text in paths:
+        path = Path(text)
+        if path.is_dir():
+            found = sorted(path.rglob("*.toml"))
+            if not found:
+                problems.append(Problem(text, "", "folder holds no .toml scenario files"))
+            files.extend(found)
+        elif path.is_file():
+            files.append(path)
+        else:
+            bundled = bundled_scenarios()
+            if text in bundled:
+                files.append(bundled[text])
+            else:
+                problems.append(Problem(text, "", "no such file or folder"))
+    if problems:
+        raise ScenarioError(problems)
+    seen: set[Path] = set()
+    unique = []
+    for f in files:
+        if f.resolve() not in seen:
+            seen.add(f.resolve())
+            unique.append(f)
+    return unique
+
+
+def _rounded(value: float) -> float | int:
+    # 4 decimals: well below any sensible tolerance in in/ft/m/cm/mm and deg/rad.
+    v = round(float(value), 4)
+    return int(v) if v.is_integer() else v
+
+
+def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) -> int:
+    """Write the measured values of `results` into a file's [[expect]] blocks, keeping
+    everything else as written (the caller picks which results: `check --update` passes
+    the failed ones, `--update-all` every one).
+
+    Angles are written as the expected value plus the wrapped error, so a golden heading
+    stays near the number the file had rather than jumping by whole turns. Returns how
+    many values changed (0: the file is untouched).
+    """
+    import tomlkit
+
+    from sandbox.atomic import write_text_atomic
+
+    path = Path(path)
+    text = path.read_text(encoding="utf-8")
+    doc = tomlkit.parse(text)
+    blocks = doc["expect"]
+    changed = 0
+    for r in results:
+        block = blocks[r.index]
+        old = block.get(r.key)
+        value = _rounded(r.expected + r.error)
+        if old is not None and not isinstance(old, bool) and old == value:
+            continue  # leave the file's own spelling of the number (24.0, 2.5e1) alone
+        new = tomlkit.item(value)
+        trivia = getattr(old, "trivia", None)
+        if trivia is not None:
+            new.trivia.comment_ws = trivia.comment_ws
+            new.trivia.comment = trivia.comment
+        block[r.key] = new
+        changed += 1
+    if changed:
+        write_text_atomic(path, tomlkit.dumps(doc))
+    return changed

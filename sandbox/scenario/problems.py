@@ -1,0 +1,346 @@
+"""What is wrong with a scenario, in the house format ``FILE: key.path: message (got V)``.
+
+Validators in `sandbox.scenario.model` raise `issue(...)` (one or several problems with key
+paths relative to where they stand); pydantic's own errors (a missing key, an unknown key,
+a wrong type) are worded here, with did-you-mean taken from the models' own field names.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+import math
+import re
+import types
+import typing
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import BaseModel, Tag, ValidationError
+from pydantic_core import InitErrorDetails, PydanticCustomError
+
+SET_SOURCE = "--set"
+"""The source named in problems caused by an override rather than the file."""
+
+
+@dataclass(frozen=True, slots=True)
+class Problem:
+    """One thing wrong with a scenario: where (file and key path) and what."""
+
+    source: str
+    path: str
+    message: str
+
+    def __str__(self) -> str:
+        if self.source == SET_SOURCE:
+            return f"{SET_SOURCE} {self.path}: {self.message}"
+        if self.path:
+            return f"{self.source}: {self.path}: {self.message}"
+        return f"{self.source}: {self.message}"
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot run; `problems` lists every reason, `str()` one per line."""
+
+    def __init__(self, problems: Sequence[Problem] | Problem):
+        if isinstance(problems, Problem):
+            problems = [problems]
+        self.problems: tuple[Problem, ...] = tuple(problems)
+        super().__init__("\n".join(str(p) for p in self.problems))
+
+    def __reduce__(self):  # keep it picklable for ProcessPoolExecutor
+        return (ScenarioError, (self.problems,))
+
+
+# ----------------------------------------------------------------------------- showing values
+
+
+def show(value: Any, limit: int = 60) -> str:
+    """A value as a person would have written it in TOML, shortened to `limit` chars.
+
+    >>> show(1.5), show(True), show("yd"), show([1, 2.5]), show({"x": 1})
+    ('1.5', 'true', '"yd"', '[1, 2.5]', '{ x = 1 }')
+    """
+    text = _show(value, 0)
+    if len(text) > limit:
+        text = text[: limit - 3] + "..."
+    return text
+
+
+def _show(value: Any, depth: int) -> str:
+    if depth > 4:
+        return "..."
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        # TOML's basic-string escapes; anything unprintable too, so a message stays on one line.
+        text = json.dumps(value, ensure_ascii=False)
+        return "".join(c if c.isprintable() else f"\\u{ord(c):04x}" for c in text)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, Mapping):
+        inner = ", ".join(f"{_bare_or_quoted(k)} = {_show(v, depth + 1)}" for k, v in list(value.items())[:8])
+        return "{ " + inner + " }" if inner else "{}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_show(v, depth + 1) for v in list(value)[:8]) + ("]" if len(value) <= 8 else ", ...]")
+    return str(value)
+
+
+def _bare_or_quoted(key: Any) -> str:
+    key = str(key)
+    return key if re.fullmatch(r"[A-Za-z0-9_-]+", key) else _show(key, 0)
+
+
+def join(path: str, key: str | int) -> str:
+    """A key path one step deeper: join("commands", 0) -> "commands[0]"."""
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    if not re.fullmatch(r"[A-Za-z0-9_-]+", key):
+        key = show(key)
+    return f"{path}.{key}" if path else key
+
+
+def path_text(loc: Iterable[str | int]) -> str:
+    out = ""
+    for part in loc:
+        out = join(out, part)
+    return out
+
+
+# ----------------------------------------------------------------------------- raising
+
+
+def issue(message: str, at: Sequence[str | int] = (), **refer: Any) -> ValidationError:
+    """A problem found by a validator, `at` a key path relative to the value it checks;
+    raise it. `issues` raises several at once."""
+    return issues([(tuple(at), message)], **refer)
+
+
+def issues(found: Iterable[tuple[Sequence[str | int], str]], also: ValidationError | None = None,
+           more: ValidationError | None = None, **refer: Any) -> ValidationError:  # fmt: skip
+    """`found` (and the errors of `also`, then `more`, after them) as one ValidationError."""
+    details = [
+        InitErrorDetails(type=PydanticCustomError("sandbox", "{message}", {"message": m, **refer}), loc=tuple(at), input=None)
+        for at, m in found
+    ]
+    for e in [*(also.errors() if also else ()), *(more.errors() if more else ())]:
+        kind = PydanticCustomError("sandbox", "{message}", e["ctx"]) if e["type"] == "sandbox" else e["type"]
+        details.append(InitErrorDetails(type=kind, loc=e["loc"], input=e["input"], **({"ctx": e["ctx"]} if "ctx" in e and e["type"] != "sandbox" else {})))
+    return ValidationError.from_exception_data("scenario", details)
+
+
+def choice_message(value: Any, choices: Sequence[str], synonyms: Mapping[str, str] | None = None) -> str:
+    """'must be one of "a", "b"; did you mean "a"? (got "c")'."""
+    listed = ", ".join(f'"{c}"' for c in choices)
+    hint = ""
+    if isinstance(value, str):
+        near = (synonyms or {}).get(value.strip().lower())
+        close = [near] if near in choices else difflib.get_close_matches(value, choices, n=1, cutoff=0.6)
+        if close:
+            hint = f'; did you mean "{close[0]}"?'
+    return f"must be one of {listed}{hint} (got {show(value)})"
+
+
+# ----------------------------------------------------------------------------- the model's shape
+
+
+def _unwrap(tp: Any) -> tuple[str, Any]:
+    """("model", cls) | ("list", item type) | ("union", {tag: type}) | ("leaf", None)."""
+    while True:
+        origin = typing.get_origin(tp)
+        if origin is typing.Annotated:
+            tp = typing.get_args(tp)[0]
+            continue
+        if origin in (typing.Union, types.UnionType):
+            members = [a for a in typing.get_args(tp) if a is not type(None)]
+            tags = {}
+            for m in members:
+                tag = next((x.tag for x in getattr(m, "__metadata__", ()) if isinstance(x, Tag)), None)
+                if tag is not None:
+                    tags[tag] = m
+            if tags:
+                return "union", tags
+            if len(members) == 1:
+                tp = members[0]
+                continue
+            return "leaf", None
+        if origin in (list, tuple):
+            args = [a for a in typing.get_args(tp) if a is not Ellipsis]
+            return "list", args[0] if args else None
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            return "model", tp
+        return "leaf", None
+
+
+def walk(root: type[BaseModel], loc: Sequence[str | int]) -> tuple[list[str | int], type[BaseModel] | None, Any, list[float]]:
+    """Follow a pydantic error location through the models.
+
+    Returns the key path (union tags dropped), the model the last key belongs to, the
+    type found there (None for an unknown key) and a sort key in document order: each
+    key's place among its model's fields (an unknown key first), each index as is.
+    """
+    tp: Any = root
+    parts: list[str | int] = []
+    owner: type[BaseModel] | None = None
+    order: list[float] = []
+    for seg in loc:
+        if seg in (LAST, CROSS):
+            order.append(math.inf if seg == LAST else list(root.model_fields).index("expect") - 0.5)
+            continue
+        kind, inner = _unwrap(tp) if tp is not None else ("leaf", None)
+        if kind == "union" and seg in inner:
+            tp = inner[seg]
+            continue
+        parts.append(seg)
+        if kind == "model" and isinstance(seg, str):
+            owner = inner
+            names = list(inner.model_fields)
+            if seg in inner.model_fields:
+                order.append(names.index(seg))
+                tp = inner.model_fields[seg].annotation
+            else:
+                order.append(-1)
+                tp = None
+        elif kind == "list" and isinstance(seg, int):
+            order.append(seg)
+            tp = inner
+        else:
+            order.append(0)
+            tp = None
+    return parts, owner, tp, order
+
+
+CROSS = "~cross"
+"""Where checks on the whole scenario are reported: after every table but [[expect]]."""
+
+LAST = "\uffff"
+"""A key that sorts after every field of its table: where a check on the whole table goes."""
+
+
+def table_homes(root: type[BaseModel]) -> tuple[dict[str, tuple[str, ...]], frozenset[str]]:
+    """Each named table (key path without indices) and its keys, in document order, and
+    which of them are arrays of tables. Inline tables (``_inline``) are left out: their
+    few keys are better suggested by spelling."""
+    homes: dict[str, tuple[str, ...]] = {}
+    arrays: set[str] = set()
+
+    def visit(tp: Any, path: str, is_array: bool) -> None:
+        kind, inner = _unwrap(tp)
+        if kind == "list":
+            visit(inner, path, True)
+            return
+        models = list(inner.values()) if kind == "union" else [inner] if kind == "model" else []
+        models = [_unwrap(m)[1] for m in models]
+        if not models or any(getattr(m, "_inline", False) for m in models):
+            return
+        keys: dict[str, None] = {}
+        for m in models:
+            keys.update(dict.fromkeys(getattr(m, "_keys", m.model_fields)))
+        homes[path] = tuple(keys)
+        if is_array:
+            arrays.add(path)
+        for m in models:
+            for name, f in m.model_fields.items():
+                visit(f.annotation, join(path, name), False)
+
+    visit(root, "", False)
+    return homes, frozenset(arrays)
+
+
+# ----------------------------------------------------------------------------- unknown keys
+
+
+_SYNONYMS = {"theta": "heading", "angle": "heading", "mu": "friction", "powers": "power", "rpm": "free_speed_rpm"}
+"""Words people reach for that difflib would not match to the key they mean."""
+
+
+def suggest(key: str, allowed: Iterable[str], here: str, homes: Mapping[str, Sequence[str]], arrays: frozenset[str]) -> str:
+    """What to say about unknown `key` in table `here` (a key path without indices)."""
+    allowed = sorted(set(allowed))
+    if here in homes:
+        # A right key in the wrong table: say where it goes rather than guess a near spelling.
+        found = [h for h, keys in homes.items() if key in keys and h != here]
+        nested = [h for h in found if here and h.startswith(here + ".")]
+        labels = [_home_label(h, arrays) for h in (nested or found)]
+        if labels:
+            where = labels[0] if len(labels) == 1 else ", ".join(labels[:-1]) + " or " + labels[-1]
+            return f"unknown key; '{key}' belongs {where}"
+    if _SYNONYMS.get(key) in allowed:
+        return f"unknown key; did you mean '{_SYNONYMS[key]}'?"
+    close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+    if close:
+        return f"unknown key; did you mean '{close[0]}'?"
+    return "unknown key; valid keys here: " + ", ".join(allowed) if allowed else "unknown key; nothing is allowed here"
+
+
+def _home_label(home: str, arrays: frozenset[str]) -> str:
+    if not home:
+        return "at the top level"
+    return f"in [[{home}]]" if home in arrays else f"in [{home}]"
+
+
+# ----------------------------------------------------------------------------- pydantic's errors
+
+
+@dataclass(frozen=True, slots=True)
+class Located:
+    """A problem before it is tied to a file: key path, message and document-order sort key."""
+
+    path: str
+    message: str
+    order: tuple[float, ...]
+    parts: tuple[str | int, ...] = ()
+    kind: str = "check"
+
+
+def translate(root: type[BaseModel], err: ValidationError) -> list[Located]:
+    """Every error of a failed validation of `root`, worded, in document order."""
+    homes, arrays = table_homes(root)
+    out = []
+    for n, e in enumerate(err.errors(include_url=False)):
+        loc = tuple(e["loc"])
+        parts, owner, tp, order = walk(root, loc)
+        ctx = e.get("ctx") or {}
+        value = e.get("input")
+        kind = e["type"]
+        if kind == "sandbox":
+            message = ctx["message"]
+            if "refer" in ctx:  # a sibling key path: `refer` = (levels up, keys down)
+                up, down = ctx["refer"]
+                message = message.format(ref=path_text([*parts[: len(parts) - up], *down]))
+        elif kind == "missing":
+            message = "required key is missing"
+        elif kind == "extra_forbidden":
+            key = str(parts[-1])
+            foreign = owner.foreign_key(key, value) if owner is not None and hasattr(owner, "foreign_key") else None
+            if foreign:
+                message = foreign
+            else:
+                here = re.sub(r"\[\d+\]", "", path_text(parts[:-1]))
+                allowed = () if owner is None else owner.suggest_from() if hasattr(owner, "suggest_from") else getattr(owner, "_keys", owner.model_fields)
+                message = f"{suggest(key, allowed, here, homes, arrays)} (got {show(value)})"
+        elif kind in ("model_type", "dict_type", "model_attributes_type"):
+            message = f"must be a table (got {show(value)})"
+        elif kind in ("list_type", "tuple_type"):
+            table = re.sub(r"\[\d+\]", "", path_text(parts))
+            if table in arrays:
+                message = f"must be an array of tables, [[{path_text(parts)}]] (got {show(value)})"
+            else:
+                message = f"must be an array (got {show(value)})"
+        elif kind == "string_type":
+            message = f"must be a string (got {show(value)})"
+        elif kind == "bool_type":
+            message = f"must be true or false (got {show(value)})"
+        else:  # pragma: no cover - every type the models use is worded above
+            message = f"{e['msg']} (got {show(value)})"
+        if message.startswith("must be a table") and len(parts) > 1 and isinstance(parts[-1], int):
+            order[-1] = -1  # an entry that is no table at all comes first, as it is found first
+        out.append(Located(path_text(parts), message, (*order, 0, n), tuple(parts), kind))
+    return out
