@@ -9,9 +9,11 @@ Pure numpy; nothing here knows about physics, rendering or scenario files.
 array([-12.,  72.])
 """
 
-from kinematics.mecanum import WHEEL_NAMES, MecanumKinematics, WheelSpeeds
+from kinematics.angles import wrap_angle
+from kinematics.mecanum import WHEEL_NAMES, MecanumKinematics, WheelAngles, WheelSpeeds, WheelValues
 from kinematics.odometry import MecanumOdometry, euler_step, exp_step
-from kinematics.state import Pose, State, Twist
+from kinematics.rotation import cos_sin, rotate, unrotate
+from kinematics.state import Displacement, Pose, State, Twist
 from kinematics.tracking import ThreePodOdometry, TrackingPod, TwoPodImuOdometry
 from kinematics.transforms import (
     Transform,
@@ -23,11 +25,11 @@ from kinematics.transforms import (
     robot_from_camera,
     robot_to_field,
     rotation_matrix,
-    wrap_angle,
 )
 
 __all__ = [
     "WHEEL_NAMES",
+    "Displacement",
     "MecanumKinematics",
     "MecanumOdometry",
     "Pose",
@@ -37,8 +39,11 @@ __all__ = [
     "Transform",
     "Twist",
     "TwoPodImuOdometry",
+    "WheelAngles",
     "WheelSpeeds",
+    "WheelValues",
     "apply_homogeneous",
+    "cos_sin",
     "euler_step",
     "exp_step",
     "field_from_camera",
@@ -47,6 +52,8 @@ __all__ = [
     "homogeneous",
     "robot_from_camera",
     "robot_to_field",
+    "rotate",
     "rotation_matrix",
+    "unrotate",
     "wrap_angle",
 ]

@@ -37,6 +37,13 @@ def finite_float(value: Any, name: str) -> float:
     return number
 
 
+def finite_fields(obj: Any, names: tuple[str, ...]) -> None:
+    """Replace each named field of a frozen dataclass by itself as a checked float
+    (:func:`finite_float`); for ``__post_init__``."""
+    for name in names:
+        object.__setattr__(obj, name, finite_float(getattr(obj, name), name))
+
+
 def positive_float(value: Any, name: str) -> float:
     """``value`` as a float; ``ValueError`` unless it is finite and > 0.
 

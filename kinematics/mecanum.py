@@ -17,14 +17,15 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
-from kinematics import _validate
-from kinematics.state import Pose, State, Twist
+from kinematics import _deprecation, _validate
+from kinematics._components import VectorComponents
+from kinematics.state import Displacement, Pose, State, Twist, as_displacement
 
-__all__ = ["WHEEL_NAMES", "MecanumKinematics", "WheelSpeeds"]
+__all__ = ["WHEEL_NAMES", "MecanumKinematics", "WheelAngles", "WheelSpeeds", "WheelValues"]
 
 WHEEL_NAMES: tuple[str, str, str, str] = ("lf", "lb", "rb", "rf")
 
@@ -37,16 +38,17 @@ _TURN_SIGNS = np.array([-1.0, -1.0, 1.0, 1.0])
 _TURN_SIGNS.setflags(write=False)
 
 
-@dataclass(frozen=True, slots=True)
-class WheelSpeeds:
-    """One value per wheel, named, in the order lf, lb, rb, rf.
+@dataclass(frozen=True, slots=True, repr=False)
+class WheelValues(VectorComponents):
+    """One value per wheel, named, in the order lf, lb, rb, rf: any per-wheel quantity.
 
-    Usually wheel angular speeds in rad/s, but any per-wheel quantity (powers, torques,
-    encoder deltas) fits. It behaves as a length-4 sequence and converts with
-    ``np.asarray``:
+    Use it for powers or torques; speeds and angles have their own types,
+    :class:`WheelSpeeds` and :class:`WheelAngles`, so a speed is never read as an angle.
+    Values of one type add and scale; each behaves as a length-4 sequence and converts
+    with ``np.asarray``:
 
-    >>> speeds = WheelSpeeds(1, 2, 3, 4)
-    >>> speeds.rb, len(speeds), np.asarray(speeds) * 2
+    >>> powers = WheelValues(1, 2, 3, 4)
+    >>> powers.rb, len(powers), np.asarray(powers) * 2
     (3.0, 4, array([2., 4., 6., 8.]))
     """
 
@@ -55,79 +57,85 @@ class WheelSpeeds:
     rb: float
     rf: float
 
-    # numpy scalars on the left (np.float64(2) * x) defer to __rmul__ and keep the type.
-    __array_priority__ = 1.0
-
-    def __post_init__(self) -> None:
-        for name in WHEEL_NAMES:
-            object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
+    _FIELDS: ClassVar[tuple[str, ...]] = WHEEL_NAMES
+    _VECTOR_NAME: ClassVar[str] = "wheel values"
 
     @classmethod
-    def from_array(cls, u: Any) -> WheelSpeeds:
+    def from_array(cls: type[_Wheels], u: Any) -> _Wheels:
         """From the lecture's u = [lf, lb, rb, rf], shape (4,)."""
-        v = _validate.vector(u, 4, "wheel speeds u")
-        return cls(v[0], v[1], v[2], v[3])
+        return cls.from_vector(u)
 
     def as_array(self) -> np.ndarray:
         """u = [lf, lb, rb, rf], shape (4,)."""
-        return np.array([self.lf, self.lb, self.rb, self.rf])
-
-    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
-        array = self.as_array()
-        return array if dtype is None else array.astype(dtype)
+        return self.as_vector()
 
     def __len__(self) -> int:
         return 4
 
-    def __mul__(self, factor: Any) -> WheelSpeeds:
-        k = _validate.finite_float(factor, "factor")
-        return WheelSpeeds(self.lf * k, self.lb * k, self.rb * k, self.rf * k)
-
-    __rmul__ = __mul__
-
-    def __truediv__(self, divisor: Any) -> WheelSpeeds:
-        k = _validate.finite_float(divisor, "divisor")
-        if k == 0.0:
-            raise ValueError("divisor must not be 0")
-        return WheelSpeeds(self.lf / k, self.lb / k, self.rb / k, self.rf / k)
-
-    def __add__(self, other: Any) -> WheelSpeeds:
-        if not isinstance(other, WheelSpeeds):
-            return NotImplemented
-        return WheelSpeeds(self.lf + other.lf, self.lb + other.lb, self.rb + other.rb, self.rf + other.rf)
-
-    def __sub__(self, other: Any) -> WheelSpeeds:
-        if not isinstance(other, WheelSpeeds):
-            return NotImplemented
-        return WheelSpeeds(self.lf - other.lf, self.lb - other.lb, self.rb - other.rb, self.rf - other.rf)
-
-    def __neg__(self) -> WheelSpeeds:
-        return WheelSpeeds(-self.lf, -self.lb, -self.rb, -self.rf)
-
     def __iter__(self) -> Iterator[float]:
-        return iter((self.lf, self.lb, self.rb, self.rf))
+        return iter(self._values())
 
     def __getitem__(self, index: Any) -> Any:
-        return self.as_array()[index] if not isinstance(index, int) else tuple(self)[index]
+        return self.as_array()[index] if not isinstance(index, int) else self._values()[index]
 
     def __repr__(self) -> str:
-        parts = ", ".join(f"{name}={getattr(self, name):.6g}" for name in WHEEL_NAMES)
-        return f"WheelSpeeds({parts})"
+        parts = ", ".join(f"{name}={value:.6g}" for name, value in zip(WHEEL_NAMES, self._values()))
+        return f"{type(self).__name__}({parts})"
 
 
-def _wheel_speed_array(speeds: Any, name: str) -> np.ndarray:
-    if isinstance(speeds, WheelSpeeds):
-        return speeds.as_array()
-    return _validate.vector(speeds, 4, name)
+_Wheels = TypeVar("_Wheels", bound=WheelValues)
 
 
-def _twist_array(twist: Any) -> np.ndarray:
-    if isinstance(twist, Twist):
-        return twist.as_vector()
-    if isinstance(twist, (Pose, State)):
-        # Both turn into 3 or 6 numbers, but a pose is a place, not a velocity.
-        raise ValueError(f"twist must be a Twist or (vx, vy, omega), got a {type(twist).__name__}")
-    return _validate.vector(twist, 3, "twist")
+@dataclass(frozen=True, slots=True, repr=False)
+class WheelSpeeds(WheelValues):
+    """Wheel angular speeds, rad/s, lf lb rb rf (the wheel radius turns them into surface
+    speed). WPILib's ``MecanumDriveWheelSpeeds`` and Road Runner's ``WheelVelocities`` are
+    surface speeds: divide those by the radius.
+
+    >>> WheelSpeeds(1, 2, 3, 4) * 2
+    WheelSpeeds(lf=2, lb=4, rb=6, rf=8)
+    """
+
+    _VECTOR_NAME: ClassVar[str] = "wheel speeds u"
+
+
+@dataclass(frozen=True, slots=True, repr=False)
+class WheelAngles(WheelValues):
+    """Wheel angles, rad, lf lb rb rf: encoder readings, or the change in them over an
+    interval (WPILib's ``MecanumDriveWheelPositions``, Road Runner's ``WheelIncrements``,
+    times the radius)."""
+
+    _VECTOR_NAME: ClassVar[str] = "wheel angles"
+
+
+def wheel_array(values: Any, kind: type[WheelValues], name: str) -> np.ndarray:
+    """Per-wheel values as a (4,) array: a ``kind`` (or generic WheelValues) or an array.
+
+    The other named kind (speeds given as angles, or angles as speeds) still works, as it
+    did when one type held both, with a deprecation warning.
+    """
+    if isinstance(values, WheelValues):
+        if type(values) not in (kind, WheelValues):
+            _deprecation.warn(
+                f"{name} given as {type(values).__name__} is deprecated: pass {kind.__name__} "
+                "(or a plain array)",
+                stacklevel=4,
+            )
+        return values.as_array()
+    return _validate.vector(values, 4, name)
+
+
+def _step_array(step: Any, kind: type, name: str) -> np.ndarray:
+    """A Twist (kind Twist) or Displacement (kind Displacement) as (3,), or an array."""
+    if isinstance(step, kind):
+        return step.as_vector()
+    if kind is Displacement and isinstance(step, Twist):
+        return as_displacement(step, name).as_vector()
+    if isinstance(step, (Pose, State, Twist, Displacement)):
+        # All turn into 3 or 6 numbers, but a pose is a place, not a velocity or a step.
+        fields = ", ".join(kind._FIELDS)
+        raise ValueError(f"{name} must be a {kind.__name__} or ({fields}), got a {type(step).__name__}")
+    return _validate.vector(step, 3, name)
 
 
 @dataclass(frozen=True, slots=True)
@@ -185,7 +193,7 @@ class MecanumKinematics:
         >>> MecanumKinematics(1.0, 0.5, 0.5).twist_from_wheel_speeds([1, -1, -1, 1])
         Twist(vx=0, vy=0, ω=0 rad/s)
         """
-        return Twist.from_vector(self.forward_matrix @ _wheel_speed_array(u, "wheel speeds u"))
+        return Twist.from_vector(self.forward_matrix @ wheel_array(u, WheelSpeeds, "wheel speeds u"))
 
     def wheel_speeds_from_twist(self, twist: Any) -> WheelSpeeds:
         """Inverse kinematics: the wheel speeds (rad/s) that drive the body twist ``twist``.
@@ -195,38 +203,42 @@ class MecanumKinematics:
         >>> MecanumKinematics(1.0, 0.5, 0.5).wheel_speeds_from_twist(Twist(0, 0, 1))
         WheelSpeeds(lf=-1, lb=-1, rb=1, rf=1)
         """
-        return WheelSpeeds.from_array(self.inverse_matrix @ _twist_array(twist))
+        return WheelSpeeds.from_array(self.inverse_matrix @ _step_array(twist, Twist, "twist"))
 
-    def displacement_from_wheel_deltas(self, dphi: Any) -> Twist:
+    def displacement_from_wheel_deltas(self, dphi: Any) -> Displacement:
         """The lecture's displacement form: wheel angle changes (rad) -> body displacement.
 
-        The result is a ``Twist`` holding (dx, dy, dtheta) over the interval, in the
-        robot frame at its start; feed it to ``Pose.exp(displacement, 1.0)``.
+        ``dphi`` is a :class:`WheelAngles` or an array (4,). The result is the body
+        displacement (dx, dy, dtheta) over the interval, in the robot frame at its start;
+        ``pose.exp(displacement)`` moves a pose by it.
 
         >>> MecanumKinematics(0.5, 0.5, 0.5).displacement_from_wheel_deltas([4, 4, 4, 4])
-        Twist(vx=2, vy=0, ω=0 rad/s)
+        Displacement(dx=2, dy=0, dθ=0 rad)
         """
-        dphi_array = _wheel_speed_array(dphi, "wheel deltas dphi")
-        return Twist.from_vector(self.forward_matrix @ dphi_array)
+        dphi_array = wheel_array(dphi, WheelAngles, "wheel deltas dphi")
+        return Displacement.from_vector(self.forward_matrix @ dphi_array)
 
-    def wheel_deltas_from_displacement(self, displacement: Any) -> WheelSpeeds:
+    def wheel_deltas_from_displacement(self, displacement: Any) -> WheelAngles:
         """Wheel angle changes (rad) that a body displacement (dx, dy, dtheta) implies."""
-        return WheelSpeeds.from_array(self.inverse_matrix @ _twist_array(displacement))
+        return WheelAngles.from_array(self.inverse_matrix @ _step_array(displacement, Displacement, "displacement"))
 
     def desaturate(self, speeds: Any, max_speed: float) -> WheelSpeeds:
         """Scale all four speeds down together so none exceeds ``max_speed`` in magnitude.
 
         The ratios between wheels, and so the direction of the motion, are kept; speeds
-        already within the limit come back unchanged.
+        already within the limit come back unchanged, and a limit of 0 stops every wheel
+        (as WPILib's ``desaturate`` does).
 
         >>> MecanumKinematics(1.0, 0.5, 0.5).desaturate([4, -2, 1, 0], max_speed=2)
         WheelSpeeds(lf=2, lb=-1, rb=0.5, rf=0)
         """
-        u = _wheel_speed_array(speeds, "speeds")
-        limit = _validate.positive_float(max_speed, "max_speed")
+        u = wheel_array(speeds, WheelSpeeds, "speeds")
+        limit = _validate.finite_float(max_speed, "max_speed")
+        if limit < 0.0:
+            raise ValueError(f"max_speed must be >= 0, got {limit!r}")
         peak = float(np.max(np.abs(u)))
         if peak > limit:
-            u = u * limit / peak
+            u = u * limit / peak + 0.0  # + 0.0: a limit of 0 gives 0, not -0, on reversed wheels
         return WheelSpeeds.from_array(u)
 
     @property

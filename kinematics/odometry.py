@@ -23,8 +23,9 @@ from typing import Any, Literal
 import numpy as np
 
 from kinematics import _validate
-from kinematics.mecanum import MecanumKinematics, WheelSpeeds
-from kinematics.state import Pose, Twist, exp_coefficients_array
+from kinematics.mecanum import MecanumKinematics, WheelAngles, wheel_array
+from kinematics.se2 import exp_coefficients_array
+from kinematics.state import Displacement, Pose, as_displacement
 from kinematics.rotation import rotate, rotate_by
 
 __all__ = ["MecanumOdometry", "euler_step", "exp_step"]
@@ -32,24 +33,25 @@ __all__ = ["MecanumOdometry", "euler_step", "exp_step"]
 Method = Literal["exp", "euler"]
 
 
-def exp_step(pose: Pose, displacement: Twist) -> Pose:
-    """One exact step: ``pose.exp(displacement, 1.0)`` for a body displacement (dx, dy, dtheta)."""
-    return pose.exp(displacement, 1.0)
+def exp_step(pose: Pose, displacement: Displacement) -> Pose:
+    """One exact step: ``pose.exp(displacement)`` for a body displacement (dx, dy, dtheta)."""
+    if not isinstance(pose, Pose):
+        raise ValueError(f"pose must be a Pose, got {type(pose).__name__}")
+    return pose.exp(as_displacement(displacement, "displacement"))
 
 
-def euler_step(pose: Pose, displacement: Twist) -> Pose:
+def euler_step(pose: Pose, displacement: Displacement) -> Pose:
     """One forward-Euler step: rotate (dx, dy) by the start heading, add, then turn.
 
     >>> import math
-    >>> euler_step(Pose(0, 0, 0), Twist(math.pi / 2, 0, math.pi / 2))
+    >>> euler_step(Pose(0, 0, 0), Displacement(math.pi / 2, 0, math.pi / 2))
     Pose(x=1.5708, y=0, θ=90°)
     """
     if not isinstance(pose, Pose):
         raise ValueError(f"pose must be a Pose, got {type(pose).__name__}")
-    if not isinstance(displacement, Twist):
-        raise ValueError(f"displacement must be a Twist, got {type(displacement).__name__}")
-    dx, dy = rotate(pose.theta, displacement.vx, displacement.vy)
-    return Pose(pose.x + dx, pose.y + dy, pose.theta + displacement.omega)
+    step = as_displacement(displacement, "displacement")
+    dx, dy = rotate(pose.theta, step.dx, step.dy)
+    return Pose(pose.x + dx, pose.y + dy, pose.theta + step.dtheta)
 
 
 class MecanumOdometry:
@@ -124,7 +126,7 @@ class MecanumOdometry:
 
         The same integration as calling :meth:`update` once per row (to rounding), done
         for all rows at once in numpy: a recorded run's odometry costs well under a
-        millisecond, not a Pose and a Twist per tick.
+        millisecond, not a Pose and a Displacement per tick.
 
         Parameters
         ----------
@@ -169,6 +171,4 @@ class MecanumOdometry:
 
 
 def _angles(wheel_angles: Any) -> np.ndarray:
-    if isinstance(wheel_angles, WheelSpeeds):
-        return wheel_angles.as_array()
-    return _validate.vector(wheel_angles, 4, "wheel_angles")
+    return wheel_array(wheel_angles, WheelAngles, "wheel_angles")

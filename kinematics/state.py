@@ -1,99 +1,39 @@
-"""Pose, twist and state: the lecture's q, xi and x = [x y theta vx vy omega].
+"""Pose, twist, displacement and state: the lecture's q, xi and x = [x y theta vx vy omega].
 
-A pose lives in the field frame; a twist is a body-frame (robot-frame) velocity. The two
+A pose lives in the field frame; a twist is a body-frame (robot-frame) velocity; a
+displacement is a body-frame step (dx, dy, dtheta), a twist times a time. Pose and step
 meet in the SE(2) exponential: :meth:`Pose.exp` moves a pose along a twist held constant
-for ``dt``, which is exactly what a robot driving with constant wheel speeds does.
+for ``dt`` (or along a displacement), which is exactly what a robot driving with constant
+wheel speeds does; ``start.log(end)`` is its inverse.
 
 >>> import math
 >>> start = Pose(0, 0, 0)
 >>> quarter = start.exp(Twist(vx=math.pi / 2, vy=0, omega=math.pi / 2), dt=1.0)
 >>> quarter
 Pose(x=1, y=1, θ=90°)
+>>> start.log(quarter)
+Twist(vx=1.5708, vy=0, ω=1.5708 rad/s)
 """
 
 from __future__ import annotations
 
 import math  # noqa: F401 - the doctests use it
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from kinematics import _validate
-from kinematics.angles import wrap_angle
-from kinematics.rotation import cos_sin, rotate, rotate_by, unrotate
-from kinematics.transforms import Transform, _degrees_text
+from kinematics import _deprecation, _validate
+from kinematics._components import Components, VectorComponents
+from kinematics.rotation import rotate, unrotate
+from kinematics.se2 import exp_coordinates, log_coordinates
+from kinematics.transforms import Transform, _degrees_text, poses_close
 
-__all__ = ["Pose", "State", "Twist"]
-
-# Below this |omega * dt| the exponential and its inverse switch from the closed forms to
-# their Taylor series. The closed forms used here (half-angle sines) stay accurate right
-# down to it, and the series truncation error at it is ~1e-24, so the two branches agree
-# to the last bit and the switch is invisible.
-_SERIES_BELOW = 1e-3
+__all__ = ["Displacement", "Pose", "State", "Twist"]
 
 
-def _sin_over_series(a2: Any) -> Any:
-    """sin(a)/a from a^2, by its Taylor series (floats or arrays)."""
-    return 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0))
-
-
-def _versine_over_series(a: Any, a2: Any) -> Any:
-    """(1 - cos(a))/a by its Taylor series (floats or arrays)."""
-    return a / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0)))
-
-
-def _exp_coefficients(angle: float) -> tuple[float, float]:
-    """``(sin(a)/a, (1 - cos(a))/a)``: the SE(2) exponential's translation coefficients."""
-    if abs(angle) < _SERIES_BELOW:
-        a2 = angle * angle
-        return _sin_over_series(a2), _versine_over_series(angle, a2)
-    half_sin = cos_sin(angle / 2.0)[1]
-    # 1 - cos(a) = 2 sin^2(a/2) avoids the cancellation of the textbook form at small a.
-    return cos_sin(angle)[1] / angle, 2.0 * half_sin * half_sin / angle
-
-
-def exp_coefficients_array(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """`_exp_coefficients` for an array of angles: the same series below `_SERIES_BELOW`,
-    the closed form above it, elementwise."""
-    a = np.asarray(angles, dtype=float)
-    a2 = a * a
-    small = np.abs(a) < _SERIES_BELOW
-    safe = np.where(small, 1.0, a)  # keeps 0/0 out of the closed form's unused lanes
-    half_sin = cos_sin(safe / 2.0)[1]
-    sin_over = np.where(small, _sin_over_series(a2), cos_sin(safe)[1] / safe)
-    versine_over = np.where(small, _versine_over_series(a, a2), 2.0 * half_sin * half_sin / safe)
-    return sin_over, versine_over
-
-
-def exp_coordinates(
-    x: float, y: float, theta: float, dx: float, dy: float, dtheta: float
-) -> tuple[float, float, float]:
-    """:meth:`Pose.exp` on plain floats: pose (x, y, theta) moved by the body displacement
-    (dx, dy, dtheta), for a loop that would rather not build a Pose per step;
-    `Pose.exp` itself is this function.
-
-    >>> exp_coordinates(0.0, 0.0, 0.0, math.pi, 0.0, math.pi)
-    (0.0, 2.0, 3.141592653589793)
-    """
-    # V(dtheta) @ (dx, dy) is the chord in the start frame; V has a rotation's shape.
-    step_x, step_y = rotate_by(*_exp_coefficients(dtheta), dx, dy)
-    field_x, field_y = rotate(theta, step_x, step_y)
-    return (x + field_x, y + field_y, theta + dtheta)
-
-
-def _log_coefficient(angle: float) -> float:
-    """``(a/2) cot(a/2)``, the diagonal of the inverse of the exponential's V matrix."""
-    if abs(angle) < _SERIES_BELOW:
-        a2 = angle * angle
-        return 1.0 - a2 / 12.0 - a2 * a2 / 720.0 - a2 * a2 * a2 / 30240.0
-    half = angle / 2.0
-    c, s = cos_sin(half)
-    return half * c / s
-
-
-@dataclass(frozen=True, slots=True)
-class Twist:
+@dataclass(frozen=True, slots=True, repr=False)
+class Twist(VectorComponents):
     """A body-frame velocity xi = (vx, vy, omega).
 
     Attributes
@@ -103,37 +43,21 @@ class Twist:
     omega : float
         Counter-clockwise turn rate, rad/s.
 
-    Multiplying by a time gives the body displacement over it, itself a ``Twist``:
+    Twists of one body add and scale like vectors (``twist * 2`` is twice as fast); the
+    step a twist makes in a time is a :class:`Displacement`:
 
     >>> Twist(1.0, 0.5, 0.25) * 2
     Twist(vx=2, vy=1, ω=0.5 rad/s)
+    >>> Twist(1.0, 0.5, 0.25).displacement(dt=2)
+    Displacement(dx=2, dy=1, dθ=0.5 rad)
     """
 
     vx: float = 0.0
     vy: float = 0.0
     omega: float = 0.0
 
-    # numpy scalars on the left (np.float64(2) * x) defer to __rmul__ and keep the type.
-    __array_priority__ = 1.0
-
-    def __post_init__(self) -> None:
-        for name in ("vx", "vy", "omega"):
-            object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
-
-    @classmethod
-    def from_vector(cls, xi: Any) -> Twist:
-        """From the lecture's xi = [vx, vy, omega], shape (3,)."""
-        v = _validate.vector(xi, 3, "xi")
-        return cls(v[0], v[1], v[2])
-
-    def as_vector(self) -> np.ndarray:
-        """xi = [vx, vy, omega], shape (3,)."""
-        return np.array([self.vx, self.vy, self.omega])
-
-    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
-        # np.asarray(x) gives the lecture's vector, not an object array.
-        vector = self.as_vector()
-        return vector if dtype is None else vector.astype(dtype)
+    _FIELDS: ClassVar[tuple[str, ...]] = ("vx", "vy", "omega")
+    _VECTOR_NAME: ClassVar[str] = "xi"
 
     @classmethod
     def from_field_velocity(cls, velocity_field: Any, omega: float, theta: float) -> Twist:
@@ -162,38 +86,88 @@ class Twist:
         """
         return np.array(rotate(_validate.finite_float(theta, "theta"), self.vx, self.vy))
 
-    def __mul__(self, factor: Any) -> Twist:
-        k = _validate.finite_float(factor, "factor")
-        return Twist(self.vx * k, self.vy * k, self.omega * k)
-
-    __rmul__ = __mul__
-
-    def __truediv__(self, divisor: Any) -> Twist:
-        k = _validate.finite_float(divisor, "divisor")
-        if k == 0.0:
-            raise ValueError("divisor must not be 0")
-        return Twist(self.vx / k, self.vy / k, self.omega / k)
-
-    def __add__(self, other: Any) -> Twist:
-        # Twists of one body, both in its frame, add; anything else is not a twist sum.
-        if not isinstance(other, Twist):
-            return NotImplemented
-        return Twist(self.vx + other.vx, self.vy + other.vy, self.omega + other.omega)
-
-    def __sub__(self, other: Any) -> Twist:
-        if not isinstance(other, Twist):
-            return NotImplemented
-        return Twist(self.vx - other.vx, self.vy - other.vy, self.omega - other.omega)
-
-    def __neg__(self) -> Twist:
-        return Twist(-self.vx, -self.vy, -self.omega)
+    def displacement(self, dt: float) -> Displacement:
+        """The body displacement of this twist held for ``dt`` seconds: (vx, vy, omega) * dt."""
+        dt = _validate.finite_float(dt, "dt")
+        return Displacement(self.vx * dt, self.vy * dt, self.omega * dt)
 
     def __repr__(self) -> str:
         return f"Twist(vx={self.vx:.6g}, vy={self.vy:.6g}, ω={self.omega:.6g} rad/s)"
 
 
-@dataclass(frozen=True, slots=True)
-class Pose:
+@dataclass(frozen=True, slots=True, repr=False)
+class Displacement(VectorComponents):
+    """A body-frame step (dx, dy, dtheta): how far a robot moved over an interval, in the
+    robot frame at the interval's start. WPILib's and Road Runner's ``Twist2d``.
+
+    Attributes
+    ----------
+    dx, dy : float
+        Along the robot's +x (forward) and +y (left), length unit.
+    dtheta : float
+        Counter-clockwise turn, rad.
+
+    :meth:`Pose.exp` takes it as a whole step, along the arc of a constant twist:
+
+    >>> Pose(0, 0, 0).exp(Displacement(math.pi, 0, math.pi))
+    Pose(x=0, y=2, θ=180°)
+    >>> Displacement(2, 0, 1).twist(dt=0.5)
+    Twist(vx=4, vy=0, ω=2 rad/s)
+    """
+
+    dx: float = 0.0
+    dy: float = 0.0
+    dtheta: float = 0.0
+
+    _FIELDS: ClassVar[tuple[str, ...]] = ("dx", "dy", "dtheta")
+    _VECTOR_NAME: ClassVar[str] = "displacement"
+
+    def twist(self, dt: float) -> Twist:
+        """The constant twist that makes this step in ``dt`` seconds (> 0)."""
+        dt = _validate.positive_float(dt, "dt")
+        return Twist(self.dx / dt, self.dy / dt, self.dtheta / dt)
+
+    # Until 0.x displacements were Twists holding distances; these names kept them working.
+    @property
+    def vx(self) -> float:
+        """Deprecated: ``dx``."""
+        return self._deprecated("vx", "dx")
+
+    @property
+    def vy(self) -> float:
+        """Deprecated: ``dy``."""
+        return self._deprecated("vy", "dy")
+
+    @property
+    def omega(self) -> float:
+        """Deprecated: ``dtheta``."""
+        return self._deprecated("omega", "dtheta")
+
+    def _deprecated(self, old: str, new: str) -> float:
+        message = f"Displacement.{old} is deprecated: a displacement is a step, not a velocity; use .{new}"
+        _deprecation.warn(message, stacklevel=4)
+        return getattr(self, new)
+
+    def __repr__(self) -> str:
+        return f"Displacement(dx={self.dx:.6g}, dy={self.dy:.6g}, dθ={self.dtheta:.6g} rad)"
+
+
+def as_displacement(step: Any, name: str) -> Displacement:
+    """``step`` as a Displacement: a Displacement, or (deprecated) a Twist holding one."""
+    if isinstance(step, Displacement):
+        return step
+    if isinstance(step, Twist):
+        _deprecation.warn(
+            f"{name} given as a Twist is deprecated: a Twist is a velocity; pass a Displacement "
+            "(twist.displacement(dt), or Displacement(dx, dy, dtheta))",
+            stacklevel=4,
+        )
+        return Displacement(step.vx, step.vy, step.omega)
+    raise ValueError(f"{name} must be a Displacement, got {type(step).__name__}")
+
+
+@dataclass(frozen=True, slots=True, repr=False)
+class Pose(Components):
     """The robot's position and heading in the field frame, q = (x, y, theta).
 
     Attributes
@@ -205,23 +179,22 @@ class Pose:
         wrapped) so integrated headings stay continuous; methods that compare headings
         wrap where they must.
 
+    ``==`` is exact, heading included, so ``Pose(0, 0, -pi) != Pose(0, 0, pi)``; compare
+    with :meth:`isclose` to allow rounding and whole turns. ``a @ b`` composes: ``b`` read in
+    ``a``'s frame, as :meth:`transform_by`.
+
     >>> Pose(24, 36, math.radians(90)).robot_from_field() @ [-48, 24]
     array([-12.,  72.])
+    >>> Pose(1, 0, math.pi / 2) @ Pose(2, 0, 0)   # 2 ahead of a robot facing +y
+    Pose(x=1, y=2, θ=90°)
     """
 
     x: float = 0.0
     y: float = 0.0
     theta: float = 0.0
 
-    def __post_init__(self) -> None:
-        for name in ("x", "y", "theta"):
-            object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
-
-    @classmethod
-    def from_vector(cls, q: Any) -> Pose:
-        """From the lecture's q = [x, y, theta], shape (3,)."""
-        v = _validate.vector(q, 3, "q")
-        return cls(v[0], v[1], v[2])
+    _FIELDS: ClassVar[tuple[str, ...]] = ("x", "y", "theta")
+    _VECTOR_NAME: ClassVar[str] = "q"
 
     @classmethod
     def from_transform(cls, transform: Transform) -> Pose:
@@ -229,15 +202,6 @@ class Pose:
         if not isinstance(transform, Transform):
             raise ValueError(f"transform must be a Transform, got {type(transform).__name__}")
         return cls(transform.x, transform.y, transform.theta)
-
-    def as_vector(self) -> np.ndarray:
-        """q = [x, y, theta], shape (3,)."""
-        return np.array([self.x, self.y, self.theta])
-
-    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
-        # np.asarray(x) gives the lecture's vector, not an object array.
-        vector = self.as_vector()
-        return vector if dtype is None else vector.astype(dtype)
 
     @property
     def translation(self) -> np.ndarray:
@@ -273,13 +237,22 @@ class Pose:
         """
         return Pose.from_transform(self.field_from_robot() @ robot_from_new)
 
-    def exp(self, twist: Twist, dt: float = 1.0) -> Pose:
-        """Move along a body twist held constant for ``dt``: the SE(2) exponential.
+    def __matmul__(self, other: Any) -> Pose:
+        # field_from_a @ a_from_b: a Pose or a Transform on the right, given in this frame.
+        if isinstance(other, Pose):
+            return self.transform_by(other.field_from_robot())
+        if isinstance(other, Transform):
+            return self.transform_by(other)
+        return NotImplemented
+
+    def exp(self, twist: Twist | Displacement, dt: float | None = None) -> Pose:
+        """Move along a body twist held constant for ``dt`` (default 1), or by a displacement.
 
         With a = omega * dt, the body-frame displacement is
         ``[[sin a / a, -(1 - cos a) / a], [(1 - cos a) / a, sin a / a]] @ (vx, vy) * dt``
         and the heading grows by a. This is exact for constant wheel speeds, and
         smooth as omega -> 0, where it becomes the straight line ``(vx, vy) * dt``.
+        A :class:`Displacement` is already a whole step: give it no ``dt``.
 
         The heading is not wrapped, so a spinning robot's theta keeps counting turns.
 
@@ -288,27 +261,53 @@ class Pose:
         >>> Pose(0, 0, 0).exp(Twist(math.pi, 0, math.pi), dt=1)
         Pose(x=0, y=2, θ=180°)
         """
-        if not isinstance(twist, Twist):
-            raise ValueError(f"twist must be a Twist, got {type(twist).__name__}")
-        dt = _validate.finite_float(dt, "dt")
-        return Pose(*exp_coordinates(self.x, self.y, self.theta, twist.vx * dt, twist.vy * dt, twist.omega * dt))
+        if isinstance(twist, Displacement):
+            if dt is not None:
+                raise ValueError("exp(displacement) takes no dt: a displacement is the whole step")
+            step = twist._values()
+        elif isinstance(twist, Twist):
+            k = 1.0 if dt is None else _validate.finite_float(dt, "dt")
+            step = (twist.vx * k, twist.vy * k, twist.omega * k)
+        else:
+            raise ValueError(f"twist must be a Twist, got {type(twist).__name__} (or a Displacement, without dt)")
+        return Pose(*exp_coordinates(self.x, self.y, self.theta, *step))
 
-    def log(self, dt: float = 1.0) -> Twist:
-        """The body twist that, held for ``dt`` from the origin, ends on this pose.
+    def log(self, end: Pose | None = None, dt: float = 1.0) -> Twist:
+        """``start.log(end)``: the body twist that, held for ``dt``, carries this pose to ``end``.
 
-        The inverse of :meth:`exp` from ``Pose(0, 0, 0)``. It is the principal logarithm:
-        the heading is first wrapped into (-pi, pi], so the twist takes the shorter turn.
-        For the twist between two poses use ``end.relative_to(start).log(dt)``.
+        The inverse of :meth:`exp`: ``start.exp(start.log(end, dt), dt)`` is ``end`` (heading
+        modulo 2*pi). It is the principal logarithm: the turn is wrapped into (-pi, pi], so
+        the twist takes the shorter way round. Without ``end``, the twist from the origin
+        ``Pose(0, 0, 0)`` to this pose. With ``dt=1`` its numbers are those of WPILib's
+        ``start.log(end)`` (a ``Twist2d`` of dx, dy, dtheta); ``.displacement(1)`` makes it
+        a :class:`Displacement`.
 
+        >>> Pose(1, 1, 0).log(Pose(1, 3, math.pi))
+        Twist(vx=3.14159, vy=0, ω=3.14159 rad/s)
         >>> Pose(0, 2, math.pi).log()
         Twist(vx=3.14159, vy=0, ω=3.14159 rad/s)
         """
+        if end is None:
+            target = self
+        elif isinstance(end, Pose):
+            target = end.relative_to(self)
+        else:
+            _deprecation.warn("Pose.log(dt) is deprecated: pass dt=...; a positional argument is the end pose")
+            target, dt = self, end
         dt = _validate.positive_float(dt, "dt")
-        angle = wrap_angle(self.theta)
-        h = _log_coefficient(angle)
-        # V^-1 = [[h, a/2], [-a/2, h]], a rotation's shape.
-        dx, dy = rotate_by(h, -angle / 2.0, self.x, self.y)
-        return Twist(dx / dt, dy / dt, angle / dt)
+        dx, dy, dtheta = log_coordinates(target.x, target.y, target.theta)
+        return Twist(dx / dt, dy / dt, dtheta / dt)
+
+    def isclose(self, other: Pose, *, abs_tol: float = 1e-9, angle_tol: float = 1e-9) -> bool:
+        """Whether ``other`` is within ``abs_tol`` (distance, length unit) and ``angle_tol``
+        (rad, heading compared modulo 2*pi) of this pose: ``==`` allowing rounding.
+
+        >>> Pose(0, 0, -math.pi).isclose(Pose(0, 0, math.pi)), Pose(0, 0, -math.pi) == Pose(0, 0, math.pi)
+        (True, False)
+        """
+        if not isinstance(other, Pose):
+            raise ValueError(f"other must be a Pose, got {type(other).__name__}")
+        return poses_close(self, other, abs_tol, angle_tol)
 
     def __repr__(self) -> str:
         return f"Pose(x={self.x:.6g}, y={self.y:.6g}, θ={_degrees_text(self.theta)})"

@@ -42,7 +42,8 @@ from typing import Any
 import numpy as np
 
 from kinematics import _validate
-from kinematics.state import Pose, Twist, exp_coordinates
+from kinematics.se2 import exp_coordinates
+from kinematics.state import Displacement, Pose, Twist
 from kinematics.transforms import cos_sin
 
 __all__ = ["ThreePodOdometry", "TrackingPod", "TwoPodImuOdometry"]
@@ -74,8 +75,7 @@ class TrackingPod:
     heading: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("x", "y", "heading"):
-            object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
+        _validate.finite_fields(self, ("x", "y", "heading"))
 
     @property
     def row(self) -> np.ndarray:
@@ -95,6 +95,17 @@ class TrackingPod:
         if not isinstance(twist, Twist):
             raise ValueError(f"twist must be a Twist, got {type(twist).__name__}")
         return float(self.row @ twist.as_vector())
+
+    def distance_from_displacement(self, displacement: Displacement) -> float:
+        """How far the pod rolls (length unit) while the body makes ``displacement`` along
+        one arc (a constant twist), e.g. ``start.log(end).displacement(1)`` between two poses.
+
+        >>> TrackingPod(-4, 0, math.pi / 2).distance_from_displacement(Displacement(0, 3, 0.5))
+        1.0
+        """
+        if not isinstance(displacement, Displacement):
+            raise ValueError(f"displacement must be a Displacement, got {type(displacement).__name__}")
+        return float(self.row @ displacement.as_vector())
 
 
 def _pods(pods: Any, count: int, what: str) -> tuple[TrackingPod, ...]:

@@ -129,8 +129,7 @@ class Transform:
     theta: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("x", "y", "theta"):
-            object.__setattr__(self, name, _validate.finite_float(getattr(self, name), name))
+        _validate.finite_fields(self, ("x", "y", "theta"))
 
     @classmethod
     def from_pose(cls, x: float, y: float, theta: float) -> Transform:
@@ -200,6 +199,13 @@ class Transform:
         dx, dy = rotate(self.theta, p[..., 0], p[..., 1])
         return np.stack([dx + self.x, dy + self.y], axis=-1)
 
+    def isclose(self, other: Transform, *, abs_tol: float = 1e-9, angle_tol: float = 1e-9) -> bool:
+        """Whether ``other`` is within ``abs_tol`` (translation distance) and ``angle_tol``
+        (rad, modulo 2*pi) of this transform; ``==`` is exact."""
+        if not isinstance(other, Transform):
+            raise ValueError(f"other must be a Transform, got {type(other).__name__}")
+        return poses_close(self, other, abs_tol, angle_tol)
+
     def __matmul__(self, other: Any) -> Any:
         if isinstance(other, Transform):
             return self.compose(other)
@@ -210,6 +216,16 @@ class Transform:
             f"Transform(x={self.x:.6g}, y={self.y:.6g}, "
             f"θ={_degrees_text(self.theta)})"
         )
+
+
+def poses_close(a: Any, b: Any, abs_tol: float, angle_tol: float) -> bool:
+    """Two (x, y, theta) objects within ``abs_tol`` in position (distance) and ``angle_tol``
+    in heading, compared modulo 2*pi."""
+    abs_tol = _validate.finite_float(abs_tol, "abs_tol")
+    angle_tol = _validate.finite_float(angle_tol, "angle_tol")
+    if abs_tol < 0.0 or angle_tol < 0.0:
+        raise ValueError(f"abs_tol and angle_tol must be >= 0, got {abs_tol!r} and {angle_tol!r}")
+    return math.hypot(a.x - b.x, a.y - b.y) <= abs_tol and abs(wrap_angle(a.theta - b.theta)) <= angle_tol
 
 
 def _degrees_text(theta: float) -> str:

@@ -97,6 +97,13 @@ def test_desaturate_keeps_ratios(drive):
     assert max(abs(v) for v in drive.desaturate([-50, 1, 2, 3], 1.0)) == pytest.approx(1.0, rel=1e-15)
 
 
+def test_desaturate_to_zero_stops_every_wheel_as_wpilib_does(drive):
+    # Peer difference, now closed: a limit of 0 used to raise; WPILib scales to zero.
+    stopped = drive.desaturate([4, -2, 1, 0], 0.0)
+    assert stopped == WheelSpeeds(0, 0, 0, 0)
+    assert all(math.copysign(1, v) == 1 for v in stopped)  # +0, not -0, on the reversed wheel
+
+
 def test_wheel_speeds_behave_as_array():
     speeds = WheelSpeeds(1, 2, 3, 4)
     assert (speeds.lf, speeds.lb, speeds.rb, speeds.rf) == (1.0, 2.0, 3.0, 4.0)
@@ -164,8 +171,8 @@ def test_bad_speeds_and_twists(drive):
         drive.wheel_speeds_from_twist([1, 2, 3, 4])
     with pytest.raises(ValueError, match=r"wheel deltas dphi must have shape \(4,\), got shape \(2, 4\)"):
         drive.displacement_from_wheel_deltas(np.zeros((2, 4)))
-    with pytest.raises(ValueError, match=r"max_speed must be > 0, got 0\.0"):
-        drive.desaturate([1, 2, 3, 4], 0.0)
+    with pytest.raises(ValueError, match=r"max_speed must be >= 0, got -1\.0"):
+        drive.desaturate([1, 2, 3, 4], -1.0)
     with pytest.raises(ValueError, match=r"speeds must have shape \(4,\), got shape \(5,\)"):
         drive.desaturate([1, 2, 3, 4, 5], 1.0)
     with pytest.raises(ValueError, match=r"rb must be finite, got inf"):

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from kinematics import MecanumKinematics, Pose, Twist, WheelSpeeds
+from kinematics import Displacement, MecanumKinematics, Pose, Twist, WheelAngles
 from kinematics.odometry import MecanumOdometry, euler_step
 
 DRIVE = MecanumKinematics(wheel_radius=0.048, half_track=0.168, half_wheelbase=0.152)
@@ -110,7 +110,7 @@ def test_methods_agree_on_straight_lines():
 
 def test_start_angles_and_reset():
     odometry = MecanumOdometry(DRIVE, Pose(0, 0, 0), start_wheel_angles=[10, 10, 10, 10])
-    assert odometry.update(WheelSpeeds(10, 10, 10, 10)) == Pose(0, 0, 0)
+    assert odometry.update(WheelAngles(10, 10, 10, 10)) == Pose(0, 0, 0)
     odometry.update([11, 11, 11, 11])
     assert odometry.pose.x == pytest.approx(DRIVE.wheel_radius)
     odometry.reset(Pose(5, 5, 0), [0, 0, 0, 0])
@@ -120,7 +120,7 @@ def test_start_angles_and_reset():
 
 
 def test_euler_step_by_hand():
-    end = euler_step(Pose(1, 1, math.pi / 2), Twist(2, 1, 0.5))
+    end = euler_step(Pose(1, 1, math.pi / 2), Displacement(2, 1, 0.5))
     assert (end.x, end.y, end.theta) == pytest.approx((0, 3, math.pi / 2 + 0.5), abs=1e-15)
 
 
@@ -136,7 +136,7 @@ def test_bad_odometry_input():
         odometry.update([1, 2, 3])
     with pytest.raises(ValueError, match=r"wheel_angles must be finite, got \[0, 0, nan, 0\]"):
         odometry.update([0, 0, float("nan"), 0])
-    with pytest.raises(ValueError, match=r"displacement must be a Twist, got list"):
+    with pytest.raises(ValueError, match=r"displacement must be a Displacement, got list"):
         euler_step(Pose(), [0, 0, 0])
 
 

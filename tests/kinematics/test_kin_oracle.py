@@ -167,3 +167,8 @@ def test_desaturate_matches_wpimath():
         theirs.desaturate(limit)
         ours = np.asarray(drive.desaturate(u, limit))
         np.testing.assert_allclose(ours, wpi_speeds_array(theirs)[OURS_FROM_WPI], atol=ATOL)
+    # A limit of 0: both stop every wheel.
+    theirs = MecanumDriveWheelSpeeds(*u[WPI_FROM_OURS])
+    theirs.desaturate(0.0)
+    assert wpi_speeds_array(theirs).tolist() == [0.0] * 4
+    assert np.asarray(drive.desaturate(u, 0.0)).tolist() == [0.0] * 4

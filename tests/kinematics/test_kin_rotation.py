@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from kinematics import MecanumKinematics, MecanumOdometry, Pose, Transform, Twist
+from kinematics import Displacement, MecanumKinematics, MecanumOdometry, Pose, Transform, Twist
 from kinematics.odometry import euler_step
 from kinematics.rotation import cos_sin, rotate, rotate_by, unrotate
-from kinematics.state import exp_coefficients_array, _exp_coefficients
+from kinematics.se2 import _exp_coefficients, exp_coefficients_array
 from kinematics.transforms import (
     field_to_robot,
     field_to_robot_many,
@@ -93,7 +93,7 @@ def test_every_module_rotates_with_the_one_helper(trial):
         fx, fy = rotate(theta, *chord)
         same([moved.x, moved.y], [x + fx, y + fy])
         # odometry: Euler's step
-        stepped = euler_step(pose, Twist(px, py, turn))
+        stepped = euler_step(pose, Displacement(px, py, turn))
         same([stepped.x, stepped.y], [x + rx, y + ry])
 
 

@@ -187,7 +187,7 @@ def test_exp_log_round_trips():
         pose = random_pose(rng)
         assert_pose_close(Pose().exp(pose.log(), 1.0), pose)
         dt = rng.uniform(0.1, 3)
-        assert_pose_close(Pose().exp(pose.log(dt), dt), pose)
+        assert_pose_close(Pose().exp(pose.log(dt=dt), dt), pose)
         # log(exp(xi)) = xi while the turn stays under half a revolution.
         twist = Twist(*rng.normal(size=2), rng.uniform(-3.1, 3.1))
         np.testing.assert_allclose(
@@ -216,7 +216,7 @@ def test_relative_log_is_twist_between_poses():
         start = random_pose(rng)
         twist = Twist(*rng.normal(size=2), rng.uniform(-2, 2))
         end = start.exp(twist, 0.5)
-        np.testing.assert_allclose(end.relative_to(start).log(0.5).as_vector(), twist.as_vector(), atol=1e-12)
+        np.testing.assert_allclose(start.log(end, dt=0.5).as_vector(), twist.as_vector(), atol=1e-12)
 
 
 def test_pose_from_transform():
@@ -252,7 +252,7 @@ def test_bad_arguments_to_methods():
     with pytest.raises(ValueError, match=r"dt must be finite, got nan"):
         Pose().exp(Twist(), float("nan"))
     with pytest.raises(ValueError, match=r"dt must be > 0, got 0\.0"):
-        Pose().log(0.0)
+        Pose().log(dt=0.0)
     with pytest.raises(ValueError, match=r"other must be a Pose, got Transform"):
         Pose().relative_to(Transform())
     with pytest.raises(ValueError, match=r"pose must be a Pose, got tuple"):
@@ -262,7 +262,7 @@ def test_bad_arguments_to_methods():
 
 
 def test_exp_coefficients_array_matches_the_scalar_form_across_the_series_switch():
-    from kinematics.state import _SERIES_BELOW, _exp_coefficients, exp_coefficients_array
+    from kinematics.se2 import _SERIES_BELOW, _exp_coefficients, exp_coefficients_array
 
     angles = np.array([0.0, 1e-9, -1e-9, 0.999 * _SERIES_BELOW, _SERIES_BELOW, -1.001 * _SERIES_BELOW,
                        0.3, -2.0, math.pi, 6.0])

@@ -204,3 +204,19 @@ def test_two_parallel_pods_are_refused():
 def test_bad_input_is_named(make, message):
     with pytest.raises(ValueError, match=message):
         make()
+
+
+def test_pods_rolled_between_two_poses_bring_the_odometry_there():
+    # What a simulator does with the true motion of a step: the displacement between the
+    # poses (one arc), and each pod's distance along it.
+    rng = np.random.default_rng(92)
+    start = Pose(3, -2, 0.4)
+    odometry = three(start)
+    readings = np.zeros(3)
+    pose = start
+    for _ in range(50):
+        end = pose.exp(Twist(*rng.normal(0, 10, 2), rng.normal(0, 2)), 0.02)
+        step = pose.log(end).displacement(1.0)
+        readings = readings + [pod.distance_from_displacement(step) for pod in (LEFT, RIGHT, BACK)]
+        assert odometry.update(readings).isclose(end, abs_tol=1e-9, angle_tol=1e-12)
+        pose = end
