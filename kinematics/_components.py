@@ -41,7 +41,7 @@ class Components:
         return np.array(self._values())
 
     def _values(self) -> tuple[float, ...]:
-        return tuple(getattr(self, name) for name in self._FIELDS)
+        return tuple([getattr(self, name) for name in self._FIELDS])
 
     def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
         # np.asarray(x) gives the lecture's vector, not an object array.
@@ -54,7 +54,7 @@ class VectorComponents(Components):
 
     def __mul__(self: _Self, factor: Any) -> _Self:
         k = _validate.finite_float(factor, "factor")
-        return type(self)(*(value * k for value in self._values()))
+        return type(self)(*[value * k for value in self._values()])
 
     __rmul__ = __mul__
 
@@ -62,17 +62,17 @@ class VectorComponents(Components):
         k = _validate.finite_float(divisor, "divisor")
         if k == 0.0:
             raise ValueError("divisor must not be 0")
-        return type(self)(*(value / k for value in self._values()))
+        return type(self)(*[value / k for value in self._values()])
 
     def __add__(self: _Self, other: Any) -> _Self:
         if type(other) is not type(self):
             return NotImplemented
-        return type(self)(*(a + b for a, b in zip(self._values(), other._values())))
+        return type(self)(*[a + b for a, b in zip(self._values(), other._values())])
 
     def __sub__(self: _Self, other: Any) -> _Self:
         if type(other) is not type(self):
             return NotImplemented
-        return type(self)(*(a - b for a, b in zip(self._values(), other._values())))
+        return type(self)(*[a - b for a, b in zip(self._values(), other._values())])
 
     def __neg__(self: _Self) -> _Self:
-        return type(self)(*(-value for value in self._values()))
+        return type(self)(*[-value for value in self._values()])

@@ -41,7 +41,9 @@ def finite_fields(obj: Any, names: tuple[str, ...]) -> None:
     """Replace each named field of a frozen dataclass by itself as a checked float
     (:func:`finite_float`); for ``__post_init__``."""
     for name in names:
-        object.__setattr__(obj, name, finite_float(getattr(obj, name), name))
+        value = getattr(obj, name)
+        if type(value) is not float or not math.isfinite(value):  # floats, the usual case, stay
+            object.__setattr__(obj, name, finite_float(value, name))
 
 
 def positive_float(value: Any, name: str) -> float:
