@@ -2,7 +2,7 @@
 
 Conventions to map between the two:
 - wpimath's ``Pose2d.exp(Twist2d(dx, dy, dtheta))`` is our ``pose.exp(twist, dt)`` with
-  (dx, dy, dtheta) = twist * dt; ``start.log(end)`` is our ``end.relative_to(start).log()``.
+  (dx, dy, dtheta) = twist * dt; ``start.log(end)`` is our ``start.log(end)`` (= ``end.relative_to(start).log()``).
 - wpimath wraps headings into (-pi, pi]; ours keep turning, so headings are compared
   modulo 2 pi.
 - wpimath orders wheels fl, fr, rl, rr; ours is the lecture's lf, lb, rb, rf. So
@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 import pytest
-from wpimath.geometry import Pose2d, Rotation2d, Translation2d, Twist2d
+from wpimath.geometry import Pose2d, Rotation2d, Transform2d, Translation2d, Twist2d
 from wpimath.kinematics import (
     ChassisSpeeds,
     MecanumDriveKinematics,
@@ -23,7 +23,7 @@ from wpimath.kinematics import (
     MecanumDriveWheelSpeeds,
 )
 
-from kinematics import MecanumKinematics, Pose, Twist, wrap_angle
+from kinematics import Displacement, MecanumKinematics, Pose, Transform, Twist, wrap_angle
 
 ATOL = 1e-9
 OURS_FROM_WPI = [0, 2, 3, 1]  # (fl, fr, rl, rr)[i] -> (lf, lb, rb, rf)
@@ -69,10 +69,27 @@ def test_log_matches_wpimath():
         theirs = wpi_pose(start).log(wpi_pose(end))
         ours = end.relative_to(start).log()
         np.testing.assert_allclose(ours.as_vector(), [theirs.dx, theirs.dy, theirs.dtheta], atol=ATOL)
+        assert start.log(end) == ours  # the new spelling, the same numbers to the bit
         from_origin = Pose2d().log(wpi_pose(end))
         np.testing.assert_allclose(
             end.log().as_vector(), [from_origin.dx, from_origin.dy, from_origin.dtheta], atol=ATOL
         )
+
+
+def test_composition_exp_by_displacement_and_equality_match_wpimath():
+    rng = np.random.default_rng(49)
+    for _ in range(200):
+        a, b = random_pose(rng), random_pose(rng)
+        # Pose @ Transform is transformBy; Pose @ Pose the same with b read as a transform
+        theirs = wpi_pose(a).transformBy(Transform2d(Translation2d(b.x, b.y), Rotation2d(b.theta)))
+        assert_same_pose(a @ Transform(b.x, b.y, b.theta), theirs)
+        assert_same_pose(a @ b, theirs)
+        # exp by a Displacement is exp by WPILib's Twist2d
+        step = Displacement(*rng.normal(size=3))
+        assert_same_pose(a.exp(step), wpi_pose(a).exp(Twist2d(step.dx, step.dy, step.dtheta)))
+        # isclose agrees with WPILib's tolerant equality, turns and all
+        nudged = Pose(a.x + 2e-10, a.y, a.theta + 2 * math.pi)
+        assert a.isclose(nudged) and wpi_pose(a) == wpi_pose(nudged)
 
 
 def test_relative_to_matches_wpimath():
