@@ -1,5 +1,5 @@
-"""Benchmarks that print figures: ``python -m sandbox.bench`` (``--only physics`` or
-``--only export`` for one section).
+"""Benchmarks that print figures: ``python -m sandbox.bench`` (``--only physics``,
+``--only export`` or ``--only play`` for one section; play is `sandbox.play.bench`).
 
 Physics: a 60 s scenario at 240 Hz physics / 50 Hz control (a robot touring gotos on the
 standard field, no rendering), timed against a bare pymunk loop over the same bodies
@@ -194,9 +194,16 @@ def _export_section(args: argparse.Namespace) -> list[str]:
     ]
 
 
+def _play_section(args: argparse.Namespace) -> list[str]:
+    from sandbox.play.bench import play_section
+
+    return play_section(args)
+
+
 Section = Callable[[argparse.Namespace], list[str]]
 
-SECTIONS: Mapping[str, Section] = MappingProxyType({"physics": _physics_section, "export": _export_section})
+SECTIONS: Mapping[str, Section] = MappingProxyType(
+    {"physics": _physics_section, "export": _export_section, "play": _play_section})
 """Benchmark sections in the order they run: a function taking the parsed arguments and
 returning the lines to print. A new benchmark adds its entry here."""
 

@@ -5,6 +5,7 @@
     sandbox validate PATH...
     sandbox plot RUN_DIR [--out FILE]
     sandbox list
+    sandbox play [SCENARIO] [--program FILE[:Class]] [--port N] [--no-browser]
     sandbox bench [...]
 
 Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted
@@ -44,6 +45,8 @@ from sandbox.scenario import (
 )
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2  # 130 and 143: sandbox.interrupt.exit_code
+PLAY_PORT = 8765
+"""`sandbox play` listens here unless --port says otherwise."""
 
 
 
@@ -139,6 +142,25 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("run_dir", metavar="RUN_DIR", help="a folder `sandbox run` wrote (holding trajectory.csv)")
     plot.add_argument("--out", metavar="FILE", help="write here instead of RUN_DIR/plots.png")
     plot.set_defaults(func=_cmd_plot, parser=plot)
+
+    play = sub.add_parser(
+        "play",
+        help="drive a scenario live in the browser, with the keyboard or a gamepad",
+        description="Serve a page that drives the scenario's robot live (keyboard or gamepad as gamepad1) "
+        "and saves the drive as a scenario file that `sandbox run` replays exactly. Ctrl-C stops it (exit 130).",
+    )
+    play.add_argument("scenario", nargs="?", metavar="SCENARIO",
+                      help=f"a scenario file or bundled name (default: {DEFAULT_SCENARIO})")
+    play.add_argument("--program", metavar="FILE[:Class]",
+                      help="the program that drives (default: the scenario's [program], else the built-in TeleOp)")
+    play.add_argument("--port", type=int, default=PLAY_PORT, metavar="N",
+                      help=f"port to listen on (default {PLAY_PORT}; 0: any free one)")
+    play.add_argument("--host", default="127.0.0.1",
+                      help="address to listen on (default 127.0.0.1, this computer only; anything else warns)")
+    play.add_argument("--no-browser", action="store_true", help="print the URL but do not open a browser")
+    play.add_argument("--out", default="out", metavar="DIR", help="where saves go: DIR/NAME-live-<time>/ (default out)")
+    play.add_argument("--video", action="store_true", help="also film each save (video.mp4)")
+    play.set_defaults(func=_cmd_play, parser=play)
 
     bench = sub.add_parser(
         "bench",
@@ -587,6 +609,12 @@ def _cmd_list(args: argparse.Namespace) -> int:
     for kind, name, description in rows:
         print(f"{kind.ljust(w0)}  {name.ljust(w1)}  {description}".rstrip())
     return EXIT_OK
+
+
+def _cmd_play(args: argparse.Namespace) -> int:
+    from sandbox.play.command import play
+
+    return play(args)
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:

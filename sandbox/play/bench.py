@@ -1,0 +1,86 @@
+"""The live-play benchmark (`sandbox bench --only play`): frames/s delivered to a headless
+Chromium at 1280 x 720 while the simulation holds real time at 50 Hz control, and the
+time from a key event to the first frame drawn from a tick that read it.
+
+The page times it itself: each input message carries a sequence number and the time of
+the key event; each frame says which input its last tick read; the page notes the delay
+when it has drawn the first frame at or past that input (`window.sandboxPlay`). Loopback
+only; on a machine shared with other work the figures move from run to run.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+from sandbox.play.browser import find_chromium, launch
+from sandbox.play.live import TELEOP, LiveRun
+from sandbox.play.server import PlayServer, ServerThread
+from sandbox.scenario import DEFAULT_SCENARIO, load_scenario, read_scenario_data
+
+
+def _percentile(values: list[float], q: float) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, max(0, round(q * (len(ordered) - 1))))]
+
+
+def play_benchmark(seconds: float = 6.0, scenario: str = DEFAULT_SCENARIO) -> dict[str, float]:
+    """Drive the page for `seconds` with key presses every 0.3 s; return the figures."""
+    from playwright.sync_api import sync_playwright
+
+    data, _, _ = read_scenario_data(scenario)
+    run = LiveRun(load_scenario(scenario), {"bundled": TELEOP})
+    server = PlayServer(run, data, out_root="out")
+    with ServerThread(server) as url, sync_playwright() as playwright:
+        browser = launch(playwright)
+        try:
+            page = browser.new_page(viewport={"width": 1700, "height": 1000})
+            page.goto(url)
+            page.wait_for_function("window.sandboxPlay && window.sandboxPlay.frames >= 10", timeout=20000)
+            page.evaluate("window.sandboxPlay.latencies.length = 0")
+            frames0, drawn0, spent0 = page.evaluate("window.sandboxPlay.frames"), server._frame_seq, server.frame_seconds
+            sim0, start = run.time, time.perf_counter()
+            keys = ("w", "d", "s", "a", "e", "q")
+            k = 0
+            while time.perf_counter() - start < seconds:
+                page.keyboard.down(keys[k % len(keys)])
+                time.sleep(0.15)
+                page.keyboard.up(keys[k % len(keys)])
+                time.sleep(0.15)
+                k += 1
+            wall = time.perf_counter() - start
+            frames = page.evaluate("window.sandboxPlay.frames") - frames0
+            latencies = page.evaluate("window.sandboxPlay.latencies")
+            width = page.evaluate("document.getElementById('field').width")
+            height = page.evaluate("document.getElementById('field').height")
+            sim = run.time - sim0
+            drawn = server._frame_seq - drawn0
+            spent = server.frame_seconds - spent0
+        finally:
+            browser.close()
+    return {
+        "width": width, "height": height, "seconds": wall, "frames_per_second": frames / wall,
+        "real_time": sim / wall, "latency_median_ms": statistics.median(latencies),
+        "latency_p95_ms": _percentile(latencies, 0.95), "inputs": len(latencies),
+        "server_ms_per_frame": 1000 * spent / max(1, drawn),
+    }
+
+
+def play_section(args) -> list[str]:
+    """Lines for `sandbox bench`."""
+    if find_chromium() is None:
+        return ["play: skipped, no Chromium found (install Debian's chromium)"]
+    try:
+        import playwright  # noqa: F401
+    except ImportError:
+        return ["play: skipped, Playwright is not installed (pip install -e '.[test]')"]
+    r = play_benchmark()
+    return [
+        f"play: {r['width']}x{r['height']} frames to headless Chromium over loopback, {r['seconds']:.1f} s, "
+        f"{r['inputs']} key events",
+        f"  frames delivered      {r['frames_per_second']:6.1f} frames/s (target 30)",
+        f"  simulation            {r['real_time']:6.2f}x real time at 50 Hz control",
+        f"  key -> frame latency  median {r['latency_median_ms']:5.1f} ms, p95 {r['latency_p95_ms']:5.1f} ms "
+        "(targets 50 and 100)",
+        f"  server draw + JPEG    {r['server_ms_per_frame']:6.2f} ms a frame",
+    ]

@@ -1,0 +1,74 @@
+"""`sandbox play`: the command-line side of live play (the parser lives in `sandbox.cli`)."""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import logging
+import sys
+import webbrowser
+from pathlib import Path
+from typing import Any
+
+from sandbox.play.live import TELEOP, LiveRun
+from sandbox.play.server import LOOPBACK, PlayServer
+from sandbox.scenario import DEFAULT_SCENARIO, Problem, ScenarioError, load_scenario, read_scenario_data
+
+
+
+def program_table(option: str | None, source_data: dict[str, Any], scenario_path: Path) -> dict[str, Any]:
+    """The `[program]` table the live run uses: `--program FILE[:Class]`, else the
+    scenario's own `[program]`, else the bundled TeleOp. A `file` is made absolute (a save
+    writes it relative to its own folder)."""
+    if option:
+        file, _, cls = option.partition(":")
+        path = Path(file)
+        if not path.is_file():
+            raise ScenarioError(Problem("--program", "", f"no such file {file!r}"))
+        table: dict[str, Any] = {"file": str(path.resolve())}
+        if cls:
+            table["class"] = cls
+        return table
+    table = dict(source_data.get("program") or {})
+    if not table:
+        return {"bundled": TELEOP, "params": {"field_centric": False}}
+    if "file" in table:
+        table["file"] = str((scenario_path.parent / table["file"]).resolve())
+    return table
+
+
+def play(args: argparse.Namespace) -> int:
+    """Serve the page until Ctrl-C (exit 130, via `sandbox.cli.main`)."""
+    name = args.scenario or DEFAULT_SCENARIO
+    data, _, path = read_scenario_data(name)
+    config = load_scenario(name)
+    program = program_table(args.program, data, path)
+    run = LiveRun(config, program)
+    server = PlayServer(run, data, out_root=Path(args.out), video=args.video)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("sandbox play: %(message)s"))
+    logger = logging.getLogger("sandbox.play")
+    logger.addHandler(handler)
+    logger.setLevel(logging.INFO)
+    if args.host not in LOOPBACK:
+        print(f"sandbox play: warning: listening on {args.host}, not only this computer: anyone who can reach it "
+              "and has the URL (with its token) can drive the run", file=sys.stderr)
+    try:
+        asyncio.run(_serve(server, args.host, args.port, not args.no_browser))
+    except OSError as err:
+        print(f"sandbox play: cannot listen on {args.host}:{args.port} ({err.strerror or err}); "
+              "pick another --port", file=sys.stderr)
+        return 2
+    return 0
+
+
+async def _serve(server: PlayServer, host: str, port: int, open_browser: bool) -> None:
+    url = await server.start(host, port)
+    print(f"sandbox play: {server.run.scenario.name} is live at {url}", flush=True)
+    print(f"sandbox play: saves go to {server.out_root}/; Ctrl-C stops the server", flush=True)
+    if open_browser:
+        await asyncio.get_running_loop().run_in_executor(None, webbrowser.open, url)
+    try:
+        await asyncio.Event().wait()
+    finally:
+        await server.stop()

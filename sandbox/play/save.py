@@ -1,0 +1,110 @@
+"""Save a live run as an ordinary scenario, so `sandbox run` replays it and `sandbox check`
+tests it.
+
+The folder `out/NAME-live-<time>/` holds `trajectory.csv` and `summary.json` as `sandbox
+run` writes them, and `NAME-live.toml`: the scenario as played, with its `duration` set to
+the length of the drive, its command timeline and gamepad timeline replaced by the
+recorded `[[gamepad]]` entries, the `[program]` that drove it, and an `[[expect]]` at the
+end pose. The folder is written under a temporary name and renamed when complete, so a
+crash or Ctrl-C leaves no half-written save. The page never names a path: the server
+picks the folder.
+"""
+
+from __future__ import annotations
+
+import datetime
+import dataclasses
+import os
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import tomlkit
+
+from sandbox.atomic import atomic_dir, write_text_atomic
+from sandbox.expect import evaluate_expectations, final_state, write_summary
+from sandbox.play.live import LiveRun
+from sandbox.trajectory import Trajectory
+
+EXPECT_TOLERANCE = {"position": 1.0, "heading": 2.0}
+"""The saved `[[expect]]`'s tolerance in the file's units (the scenario default's numbers):
+the replay itself is exact; this is how far a change to the code may move the drive."""
+
+_DROPPED_KEYS = ("commands", "gamepad", "expect", "program", "duration")
+
+
+def _safe_name(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "scenario"
+
+
+def saved_scenario(run: LiveRun, source_data: Mapping[str, Any], folder: Path,
+                   trajectory: Trajectory) -> dict[str, Any]:
+    """The scenario document (a dict for TOML) that replays `run` up to its last row.
+
+    `source_data` is the scenario file as read; `folder` is where the file will live
+    (a program `file` is written relative to it).
+    """
+    config = run.scenario
+    data = {key: value for key, value in source_data.items() if key not in _DROPPED_KEYS}
+    data["name"] = f"{config.name}-live"
+    data["description"] = (f"A live drive of {config.name!r} saved by `sandbox play`: "
+                           "`sandbox run` on this file replays it bit for bit.")
+    end = float(trajectory.t[-1])
+    data["duration"] = end
+    render = dict(data.get("render", {}))
+    if "snapshots" in render:
+        render["snapshots"] = [s for s in render["snapshots"] if s == "end" or float(s) <= end] or ["end"]
+        data["render"] = render
+    program = dict(run.program)
+    if "file" in program:
+        program["file"] = Path(os.path.relpath(Path(program["file"]).resolve(), folder.resolve())).as_posix()
+    data["program"] = program
+    entries = run.recorder.toml_entries(run.sim.control_hz)
+    if entries:
+        data["gamepad"] = entries
+    final = final_state(trajectory)
+    data["expect"] = [{"at": "end", "x": final["x"], "y": final["y"], "heading": final["heading"],
+                       "tolerance": dict(EXPECT_TOLERANCE)}]
+    return data
+
+
+def _header(config_name: str, saved_at: str) -> str:
+    return (f"# Saved by `sandbox play` at {saved_at} from the scenario {config_name!r}.\n"
+            "# `sandbox run` on this file replays the drive exactly; `sandbox check` tests that it\n"
+            "# still ends where it did. The [[gamepad]] entries are what the program read: each\n"
+            "# holds from control tick round(at * control_hz) on, fields not named keep their values.\n\n")
+
+
+def save_live_run(run: LiveRun, source_data: Mapping[str, Any], out_root: str | os.PathLike[str], *,
+                  video: bool = False, now: datetime.datetime | None = None) -> Path:
+    """Write the save folder under `out_root`; return its path."""
+    from sandbox.scenario import load_scenario_text
+
+    now = now or datetime.datetime.now()
+    stamp = now.strftime("%Y%m%d-%H%M%S")
+    out_root = Path(out_root)
+    out_root.mkdir(parents=True, exist_ok=True)
+    name = _safe_name(run.scenario.name)
+    final = out_root / f"{name}-live-{stamp}"
+    for n in range(2, 100):
+        if not final.exists():
+            break
+        final = out_root / f"{name}-live-{stamp}-{n}"
+    with atomic_dir(final) as tmp:
+        trajectory = run.sim.trajectory()
+        data = saved_scenario(run, source_data, final, trajectory)
+        text = _header(run.scenario.name, now.isoformat(timespec="seconds")) + tomlkit.dumps(data)
+        scenario_file = tmp / f"{name}-live.toml"
+        write_text_atomic(scenario_file, text)
+        # The file must load as it stands; its config (name, expectations) goes into the outputs.
+        replay_config = load_scenario_text(text, source=str(scenario_file))
+        replay_config = dataclasses.replace(replay_config, source=str(final / scenario_file.name))
+        replayed = dataclasses.replace(trajectory, config=replay_config)
+        replayed.write_csv(tmp / "trajectory.csv")
+        write_summary(tmp / "summary.json", replayed, evaluate_expectations(replayed))
+        if video:
+            from sandbox import render
+
+            render.export_video(replayed, tmp / "video.mp4", progress=False)
+    return final

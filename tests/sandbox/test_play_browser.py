@@ -1,0 +1,157 @@
+"""The live-play page in a real headless Chromium (Playwright), as a student would use it:
+keys, a gamepad (a synthetic one: `navigator.getGamepads` replaced in the page), pause,
+a second tab, and garbage from a page script."""
+
+import math
+import time
+
+import pytest
+
+from sandbox.play import LiveRun, PlayServer, ServerThread
+from sandbox.play.browser import find_chromium, launch
+from sandbox.scenario import load_scenario, read_scenario_data
+
+CHROMIUM = find_chromium()
+pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no Chromium found (apt-get install chromium)")
+
+SCENARIO = """
+name = "open-field"
+duration = 60
+[robot]
+preset = "strafer"
+start = { x = 0, y = -24, heading = 90 }
+"""
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = launch(playwright, CHROMIUM)
+        yield browser
+        browser.close()
+
+
+@pytest.fixture
+def live(tmp_path):
+    path = tmp_path / "open-field.toml"
+    path.write_text(SCENARIO)
+    data, _, _ = read_scenario_data(path)
+    run = LiveRun(load_scenario(path), {"bundled": "teleop", "params": {"field_centric": False}})
+    thread = ServerThread(PlayServer(run, data, out_root=tmp_path / "out"))
+    with thread as url:
+        yield thread, url
+
+
+def open_page(browser, url, init_script=None):
+    page = browser.new_page(viewport={"width": 1600, "height": 900})
+    if init_script:
+        page.add_init_script(init_script)
+    page.goto(url)
+    page.wait_for_function("window.sandboxPlay && window.sandboxPlay.frames >= 3", timeout=15000)
+    return page
+
+
+def robot_frame_motion(thread, action):
+    """(dx, dy) in the start's robot frame (in) and the heading change (deg) over `action()`."""
+    sim = lambda: thread.server.run.sim  # noqa: E731 - the run's current simulation
+    before = thread.call(lambda: sim().pose)
+    action()
+    after = thread.call(lambda: sim().pose)
+    c, s = math.cos(before.theta), math.sin(before.theta)
+    dx, dy = after.x - before.x, after.y - before.y
+    return (c * dx + s * dy) / 0.0254, (-s * dx + c * dy) / 0.0254, math.degrees(after.theta - before.theta)
+
+
+def test_frames_arrive_and_holding_w_for_a_second_drives_forward_in_the_robot_frame(browser, live):
+    thread, url = live
+    page = open_page(browser, url)
+    assert page.evaluate("[document.getElementById('field').width, document.getElementById('field').height]") == [1280, 720]
+    # The frame is the renderer's: the HUD panel's title (the scenario name) is drawn in it,
+    # and the canvas is not blank.
+    spread = page.evaluate("""(() => { const c = document.getElementById('field').getContext('2d');
+        const d = c.getImageData(0, 0, 1280, 720).data; let lo = 255, hi = 0;
+        for (let i = 0; i < d.length; i += 4099) { lo = Math.min(lo, d[i]); hi = Math.max(hi, d[i]); } return hi - lo; })()""")
+    assert spread > 100
+
+    def hold_w():
+        page.keyboard.down("w")
+        time.sleep(1.0)
+        page.keyboard.up("w")
+        time.sleep(0.3)
+
+    forward, left, turned = robot_frame_motion(thread, hold_w)
+    # A second at full stick: it accelerates to about 60 in/s within a few tenths of a second.
+    assert 25 < forward < 80
+    assert abs(left) < 0.5 and abs(turned) < 0.5
+    assert page.locator("#telemetry").inner_text().count("robot-centric") == 1
+    page.close()
+
+
+GAMEPAD = """
+window.__pad = { id: "Synthetic F310 (STANDARD GAMEPAD)", index: 0, connected: true, mapping: "standard",
+  timestamp: 0, axes: [0, 0, 0, 0], buttons: Array.from({ length: 17 }, () => ({ pressed: false, value: 0 })) };
+navigator.getGamepads = () => [window.__pad, null, null, null];
+"""
+
+
+def test_a_gamepad_through_the_gamepad_api_strafes_and_turns_the_robot(browser, live):
+    thread, url = live
+    page = open_page(browser, url, GAMEPAD)
+
+    def strafe_right():
+        page.evaluate("window.__pad.axes = [1, 0, 0, 0]")
+        time.sleep(0.8)
+        page.evaluate("window.__pad.axes = [0, 0, 0, 0]")
+        time.sleep(0.3)
+
+    forward, left, turned = robot_frame_motion(thread, strafe_right)
+    assert left < -15 and abs(forward) < 1.0 and abs(turned) < 2.0
+
+    def turn_right():
+        page.evaluate("window.__pad.axes = [0, 0, 0.5, 0]")
+        time.sleep(0.6)
+        page.evaluate("window.__pad.axes = [0, 0, 0, 0]")
+        time.sleep(0.3)
+
+    _, _, turned = robot_frame_motion(thread, turn_right)
+    assert turned < -20  # right stick to the right turns clockwise
+    assert "Synthetic F310" in page.locator("#padsource").inner_text()
+    page.close()
+
+
+def test_pause_stops_simulated_time_and_start_resumes_it(browser, live):
+    thread, url = live
+    page = open_page(browser, url)
+    page.click("#startpause")
+    page.wait_for_function("window.sandboxPlay.header && !window.sandboxPlay.header.running")
+    paused_at, ticks = thread.call(lambda: (thread.server.run.time, thread.server.run.ticks))
+    time.sleep(0.5)
+    assert thread.call(lambda: thread.server.run.time) == paused_at
+    assert page.locator("#state").inner_text() == "paused"
+    page.keyboard.press("n")  # one control tick
+    page.wait_for_function(f"window.sandboxPlay.header.t > {paused_at}")
+    assert thread.call(lambda: thread.server.run.ticks) == ticks + 1
+    assert page.evaluate("window.sandboxPlay.header.tick") == ticks + 1
+    page.keyboard.press(" ")
+    time.sleep(0.5)
+    assert thread.call(lambda: thread.server.run.time) > paused_at + 0.3
+    page.close()
+
+
+def test_a_second_tab_only_watches_and_garbage_from_a_script_leaves_the_server_running(browser, live):
+    thread, url = live
+    first = open_page(browser, url)
+    second = open_page(browser, url)
+    assert "Another tab is driving" in second.locator("#banner").inner_text()
+    assert second.locator("#save").is_disabled()
+    # A script in the page opens its own socket and sends rubbish and an oversized message.
+    first.evaluate("""(() => { const ws = new WebSocket(`ws://${location.host}/ws${location.search}`);
+        ws.onopen = () => { ws.send('{{{'); ws.send(JSON.stringify({type: 'pad', pad: 1, seq: 1, state: {a: 'yes'}}));
+          ws.send('x'.repeat(100000)); ws.send(new Uint8Array(64)); }; })()""")
+    frames = first.evaluate("window.sandboxPlay.frames")
+    first.wait_for_function(f"window.sandboxPlay.frames > {frames + 10}")
+    assert first.evaluate("window.sandboxPlay.role") == "controller"
+    second.close()
+    first.close()

@@ -1,0 +1,116 @@
+"""Live play's pieces without a server: the recorded gamepad timeline, the real-time clock,
+and the live run's handling of input."""
+
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sandbox.config import whole_steps
+from sandbox.play.live import LiveRun
+from sandbox.play.pacing import RealTimeClock, check_speed
+from sandbox.play.timeline import GamepadRecorder
+from sandbox.programs import GamepadState
+from sandbox.programs.gamepad import FIELDS
+from sandbox.scenario import load_scenario
+
+values = {name: st.sampled_from([0.0, 1.0, -1.0, 0.3, -0.07, 0.123456789, 1 / 3]) for name in FIELDS[:4]}
+values.update({name: st.sampled_from([0.0, 0.5, 1.0, 0.999]) for name in FIELDS[4:6]})
+values.update({name: st.booleans() for name in FIELDS[6:]})
+states = st.fixed_dictionaries({}, optional=values).map(GamepadState.from_mapping)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.integers(1, 400), st.sampled_from([1, 2]), states), max_size=30),
+       st.sampled_from([50.0, 60.0, 30.0, 240.0, 100.0 / 3.0]))
+def test_the_saved_entries_give_back_what_each_pad_read_at_every_tick(inputs, control_hz):
+    # What the live run sends: for each pad, a state from some tick on (ticks in order).
+    recorder = GamepadRecorder()
+    truth = {1: {}, 2: {}}
+    tick = 0
+    for gap, pad, state in inputs:
+        tick += gap % 7  # several inputs may share a tick; the last one counts
+        recorder.record(tick, pad, state)
+        truth[pad][tick] = state
+    # Replay the entries as the scenario loader reads them: seen from whole_steps(at * hz)
+    # on, the fields they name changed, the others kept.
+    seen = {1: {}, 2: {}}
+    for entry in recorder.toml_entries(control_hz):
+        k = whole_steps(entry["at"], control_hz)
+        fields = {key: value for key, value in entry.items() if key not in ("at", "pad")}
+        assert k not in seen[entry["pad"]]  # one entry per pad and tick
+        seen[entry["pad"]][k] = fields
+    for pad in (1, 2):
+        held = GamepadState()
+        replayed = GamepadState()
+        for k in range(tick + 1):
+            held = truth[pad].get(k, held)
+            replayed = replayed.replace(**seen[pad].get(k, {}))
+            assert replayed == held, (pad, k)
+
+
+def test_only_changes_are_recorded_and_each_names_only_what_changed():
+    recorder = GamepadRecorder()
+    assert recorder.record(1, 1, GamepadState()) is False  # at rest is where pads start
+    recorder.record(2, 1, GamepadState(left_stick_y=-1.0, a=True))
+    recorder.record(3, 1, GamepadState(left_stick_y=-1.0, a=True))
+    recorder.record(5, 2, GamepadState(b=True))
+    recorder.record(8, 1, GamepadState(left_stick_y=-0.3))
+    assert recorder.toml_entries(50.0) == [
+        {"at": 0.04, "pad": 1, "left_stick_y": -1.0, "a": True},
+        {"at": 0.1, "pad": 2, "b": True},
+        {"at": 0.16, "pad": 1, "left_stick_y": -0.3, "a": False},
+    ]
+    with pytest.raises(ValueError, match="ticks must not go back: 7 after 8"):
+        recorder.record(7, 1, GamepadState())
+
+
+def test_the_clock_hands_out_whole_ticks_by_the_wall_clock_and_speed():
+    clock = RealTimeClock(control_hz=50)
+    assert clock.due(0.0, 0) == 0 and clock.next_due(0) is None  # paused until started
+    clock.start(100.0, 0)
+    assert clock.due(100.019, 0) == 0 and clock.due(100.021, 0) == 1
+    assert clock.next_due(1) == pytest.approx(100.04)
+    clock.set_speed(0.25, 100.02, 1)  # a quarter speed: one tick per 80 ms
+    assert clock.due(100.099, 1) == 0 and clock.due(100.101, 1) == 1
+    clock.set_speed(4, 100.1, 2)  # four times: one tick per 5 ms
+    assert clock.due(100.1151, 2) == 3
+    clock.pause()
+    assert clock.due(200.0, 5) == 0
+
+
+@pytest.mark.parametrize("value", [0.1, 5, math.nan, "2", True, None])
+def test_a_speed_outside_a_quarter_to_four_is_refused(value):
+    with pytest.raises(ValueError, match=r"speed: must be"):
+        check_speed(value)
+
+
+def test_a_machine_that_needs_25_ms_per_20_ms_tick_reads_as_0_8x_real_time():
+    clock = RealTimeClock(control_hz=50, max_burst=5, window=1.0)
+    now, tick = 0.0, 0
+    clock.start(now, tick)
+    for _ in range(400):  # ten wall seconds
+        for _ in range(clock.due(now, tick)):
+            tick += 1
+            now += 0.025  # each tick costs 25 ms of wall time
+        clock.note(now, tick)
+        now += 0.0001
+    assert clock.measured(now) == pytest.approx(0.8, abs=0.01)
+    assert clock.dropped_ticks > 0  # it fell behind and did not sprint to catch up
+
+
+def test_a_tap_of_the_centric_toggle_holds_back_for_exactly_one_tick():
+    run = LiveRun(load_scenario("default"), {"bundled": "teleop", "params": {"field_centric": False}})
+    run.set_input(1, GamepadState(left_stick_y=-1.0), seq=4)
+    run.step()
+    assert run.applied_seq == 4
+    run.press_back()
+    run.step()
+    run.step()
+    assert run.field_centric
+    assert run.recorder.toml_entries(50.0) == [
+        {"at": 0.02, "pad": 1, "left_stick_y": -1.0}, {"at": 0.04, "pad": 1, "back": True},
+        {"at": 0.06, "pad": 1, "back": False}]
+    run.reset()
+    assert (run.ticks, run.time, run.recorder.changes, run.field_centric) == (0, 0.0, (), False)
