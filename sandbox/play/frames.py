@@ -35,7 +35,7 @@ class LiveFrames:
 
     def __init__(self, layers: Iterable[str] | None = None, width: int | None = None,
                  quality: int = JPEG_QUALITY) -> None:
-        self._layers = None if layers is None else tuple(resolve_layers(layers, LAYERS))
+        self._layers = None if layers is None else self._ordered(layers)
         self._width = width
         self._params = [cv2.IMWRITE_JPEG_QUALITY, int(quality)]
         self._renderer: Renderer | None = None
@@ -52,8 +52,13 @@ class LiveFrames:
 
     def set_layers(self, layers: Iterable[str]) -> None:
         """Draw these layers from the next frame on (the renderer starts over once)."""
-        self._layers = tuple(name for name in LAYERS if name in resolve_layers(layers, LAYERS))
+        self._layers = self._ordered(layers)
         self._renderer = None
+
+    @staticmethod
+    def _ordered(layers: Iterable[str]) -> tuple[str, ...]:
+        chosen = resolve_layers(layers, LAYERS)
+        return tuple(name for name in LAYERS if name in chosen)
 
     def draw(self, sim: Simulation, rows: int) -> np.ndarray:
         """The frame (H, W, 3) BGR at the simulation's last row; `rows` is how many it has."""

@@ -205,8 +205,7 @@ class PlayServer:
                 await self._task
             except asyncio.CancelledError:
                 pass
-        for client in list(self.clients):
-            await client.ws.close(message=b"the server is stopping")
+        await asyncio.gather(*(client.ws.close(message=b"the server is stopping") for client in list(self.clients)))
         if self._runner is not None:
             await self._runner.cleanup()
 
@@ -253,7 +252,8 @@ class PlayServer:
             return web.Response(status=403, text="403: wrong Origin\n")
         if len(self.clients) >= MAX_CLIENTS:
             return web.Response(status=503, text=f"503: at most {MAX_CLIENTS} tabs at once\n")
-        ws = web.WebSocketResponse(max_msg_size=WS_LIMIT, compress=False, heartbeat=30.0)
+        # A closing handshake waits at most a second: a tab that vanished does not hold up Ctrl-C.
+        ws = web.WebSocketResponse(max_msg_size=WS_LIMIT, compress=False, heartbeat=30.0, timeout=1.0)
         await ws.prepare(request)
         self._numbers += 1
         client = Client(ws, self._numbers)

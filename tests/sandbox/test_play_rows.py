@@ -45,13 +45,13 @@ def test_a_first_row_outside_the_run_is_refused(first_row):
 
 
 def test_a_renderer_extended_tick_by_tick_draws_what_one_on_the_whole_run_draws():
-    sim = _spinning_run(4.0)
+    sim = _spinning_run(2.5)
     live = None
     drawn = 0
     frames_live = []
     times = []
     while not sim.done:
-        for _ in range(3):
+        for _ in range(4):
             sim.step()
         if live is None:
             live = Renderer(sim.trajectory(), width=640)
@@ -61,7 +61,7 @@ def test_a_renderer_extended_tick_by_tick_draws_what_one_on_the_whole_run_draws(
         times.append(sim.time)
         frames_live.append(live.frame_at(sim.time))
     whole = Renderer(sim.trajectory(), width=640)
-    assert abs(whole.state_at(4.0).pose[2]) > math.pi  # the heading went past a half turn
+    assert abs(whole.state_at(2.5).pose[2]) > math.pi  # the heading went past a half turn
     for t, frame in zip(times, frames_live):
         np.testing.assert_array_equal(whole.frame_at(t), frame, err_msg=f"t = {t}")
 

@@ -43,11 +43,16 @@ def origin(url):
 
 
 async def next_text(ws, kind):
+    """The next text message of this kind; frames on the way are acknowledged (a page
+    acknowledges every frame it draws, and gets no more once MAX_IN_FLIGHT are not)."""
     while True:
         message = await asyncio.wait_for(ws.receive(), 5)
         if message.type == aiohttp.WSMsgType.TEXT and json.loads(message.data)["type"] == kind:
             return json.loads(message.data)
         assert message.type in (aiohttp.WSMsgType.TEXT, aiohttp.WSMsgType.BINARY), message
+        if message.type == aiohttp.WSMsgType.BINARY:
+            (n,) = struct.unpack(">I", message.data[:4])
+            await ws.send_str(json.dumps({"type": "ack", "seq": json.loads(message.data[4:4 + n])["seq"]}))
 
 
 async def next_frame(ws, ack=True, timeout=5.0):
