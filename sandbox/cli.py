@@ -8,8 +8,9 @@
     sandbox play [SCENARIO] [--program FILE[:Class]] [--port N] [--no-browser]
     sandbox bench [...]
 
-Exit codes: 0 all good, 1 an expectation failed, 2 bad input or usage, 130 interrupted
-(Ctrl-C), 143 terminated (SIGTERM). In `check`, a scenario the physics refuses (a ValueError from the simulation) is an
+Exit codes: 0 all good, 1 an expectation failed (or the physics diverged: NaN or infinity,
+which stops the run and writes nothing), 2 bad input or usage, 130 interrupted (Ctrl-C),
+143 terminated (SIGTERM). In `check`, a scenario the physics refuses (a ValueError from the simulation) is an
 error row and exit 2, unless an expectation also failed or a scenario crashed (exit 1).
 `run` replaces the earlier run's outputs in DIR as a whole (`sandbox.atomic.run_folder`)
 and refuses a DIR another run is writing to; `sandbox: warning: ...` lines go to stderr.
@@ -32,6 +33,7 @@ from typing import Any
 from sandbox import __version__
 from sandbox.config import LAYERS, ScenarioConfig
 from sandbox.interrupt import describe, exit_code, handled_signals
+from sandbox.trajectory import NonFiniteState
 from sandbox.scenario import (
     DEFAULT_SCENARIO,
     Problem,
@@ -203,6 +205,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ScenarioError as err:
         print(err, file=sys.stderr)
         return EXIT_USAGE
+    except NonFiniteState as err:  # the physics diverged: the run stopped, nothing written
+        print(_printable(str(err)), file=sys.stderr)
+        return EXIT_FAILED
     except KeyboardInterrupt as err:  # Ctrl-C, or SIGTERM (interrupt.Terminated)
         print(f"sandbox: {describe(err)}; no partial output was kept", file=sys.stderr)
         return exit_code(err)
@@ -470,6 +475,8 @@ def _check_one(path: str) -> _Checked:
         results = tuple(evaluate_expectations(trajectory))
     except ValueError as exc:
         return _Checked(path, config.name, (), None, str(_simulation_problem(config.source, exc)))
+    except NonFiniteState as exc:  # a row of its own, like a crash, without the class name
+        return _Checked(path, config.name, (), str(exc))
     except Exception as exc:  # a crash in one scenario is reported in its row, the rest still run
         return _Checked(path, config.name, (), f"{type(exc).__name__}: {exc}")
     return _Checked(path, config.name, results, None)

@@ -13,10 +13,12 @@ pymunk and pydantic, so a signal during those imports ends cleanly too.
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
 import threading
 import time
 from collections.abc import Iterator
+from types import FrameType
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -24,6 +26,21 @@ ABSORB_SECONDS = 3.0
 """A second signal this soon after the first is noted, not raised, so the cleanup the
 first one started can finish (a double Ctrl-C would otherwise leave a temporary file);
 a later one raises again, so a cleanup that hangs can still be interrupted."""
+
+
+RETRY_SECONDS = 0.01
+
+
+def _swallowing(frame: FrameType | None) -> bool:
+    """Whether an exception raised in `frame` would be lost: inside a callback C code made
+    (pymunk's cffi callbacks, such as the one `Body.each_arbiter` calls for every contact)
+    or a finalizer, where Python prints the exception and carries on."""
+    while frame is not None:
+        code = frame.f_code
+        if code.co_name == "__del__" or (code.co_name.startswith("ext_cp") and "pymunk" in code.co_filename):
+            return True
+        frame = frame.f_back
+    return False
 
 
 class Terminated(KeyboardInterrupt):
@@ -52,9 +69,14 @@ class SignalGuard:
         self._first: float | None = None
         self._quiet = False
 
-    def _handle(self, signum: int, frame: object) -> None:
+    def _handle(self, signum: int, frame: FrameType | None) -> None:
         now = time.monotonic()
         if self._quiet or (self._first is not None and now - self._first < ABSORB_SECONDS):
+            return
+        if _swallowing(frame):
+            # Raised here, the exception would be printed and dropped at the C boundary
+            # and the run would go on; ask again in a moment, outside the callback.
+            threading.Timer(RETRY_SECONDS, os.kill, (os.getpid(), signum)).start()
             return
         self._first = now
         raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()

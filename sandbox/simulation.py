@@ -49,7 +49,7 @@ from sandbox.control import Controller
 from sandbox.physics.encoders import WheelEncoders
 from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain, physics_substeps
 from sandbox.physics.world import build_world
-from sandbox.trajectory import Trajectory
+from sandbox.trajectory import Trajectory, obstacle_poses, require_last_row_finite
 
 
 def _rate(value, where: str) -> float:
@@ -210,8 +210,13 @@ class Simulation:
         self._slip_since_row = [False, False, False, False]
         rows["wheel_angles"].append(self._encoders.read(drive.wheel_angles))
         rows["contacts"].append(self._contacts())
-        if self.world.obstacles:
-            rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.obstacles))
+        if self.world.moving:
+            rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.moving))
+        # NaN and infinity survive a sum: one cheap test a row stops a diverging run early
+        # (the wheels feed the chassis, so their NaN reaches the twist within a step).
+        if not math.isfinite(sum(pose) + sum(rows["twist"][-1])
+                             + (sum(map(sum, rows["obstacle_poses"][-1])) if self.world.moving else 0.0)):
+            require_last_row_finite(self.config, rows)  # NonFiniteState, naming the body and the time
 
     def _contacts(self) -> int:
         count = [0]
@@ -250,7 +255,6 @@ class Simulation:
             raise ValueError(f"first_row must be a row index in [0, {len(self._rows['t'])}), got {first_row!r}")
         rows = {name: column[first_row:] for name, column in self._rows.items()} if first_row else self._rows
         n = len(rows["t"])
-        k = len(self.world.obstacles)
         pose = _stack(rows["pose"], n, 3)
         # Nothing in the run depends on where the tracked points sit in the robot or camera
         # frame, so every row converts at once from the recorded poses, through the same
@@ -274,7 +278,7 @@ class Simulation:
             slip=_stack(rows["slip"], n, 4, dtype=bool),
             odometry=_stack(rows["odometry"], n, 3),
             contacts=np.array(rows["contacts"], dtype=int).reshape(n),
-            obstacle_poses=np.array(rows["obstacle_poses"], dtype=float).reshape(n, k, 3) if k else np.zeros((n, 0, 3)),
+            obstacle_poses=obstacle_poses(self.config.field.obstacles, rows["obstacle_poses"], n),
             points_robot=points_robot,
             points_camera=points_camera,
             points_in_view=points_in_view,

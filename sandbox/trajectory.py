@@ -23,7 +23,8 @@ wheel_forces       (N, 4)       N, signed, along each wheel's traction direction
 slip               (N, 4)       bool, the traction cap was hit this tick
 odometry           (N, 3)       pose estimated from wheel encoders; field frame
 contacts           (N,)         int, contact points between the chassis and anything
-obstacle_poses     (N, K, 3)    x, y, theta of each obstacle; field frame
+obstacle_poses     (N, K, 3)    x, y, theta of each obstacle; field frame (only movable ones
+                                are recorded; with none, a read-only broadcast of one row)
 points_robot       (N, P, 2)    each tracked point in the robot frame (m)
 points_camera      (N, P, 2)    each tracked point in the camera frame, or None
 points_in_view     (N, P)       bool, inside the camera's field of view, or None
@@ -38,17 +39,108 @@ import csv
 import io
 import json
 import os
+from collections import Counter
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from sandbox.atomic import write_text_atomic
-from sandbox.config import WHEEL_NAMES, ScenarioConfig
+from sandbox.atomic import atomic_path, write_text_atomic
+from sandbox.config import WHEEL_NAMES, Obstacle, ScenarioConfig
 
+
+
+def obstacle_poses(obstacles: Sequence[Obstacle], moving_rows: Sequence[Sequence[Sequence[float]]], n: int) -> np.ndarray:
+    """The (n, K, 3) `obstacle_poses` of a run: each static obstacle's own pose on every
+    row, the movable ones' from `moving_rows` (one row of (x, y, theta) per movable
+    obstacle, in `obstacles` order, for each of the n rows).
+
+    Only what moves is recorded: with nothing movable the result is a read-only
+    broadcast of the K poses, so 10,000 static obstacles cost 10,000 poses, not 10,000 a row.
+
+    >>> from sandbox.config import Obstacle
+    >>> wall, ball = Obstacle(x=1.0, y=2.0), Obstacle(shape="circle", radius=0.1, movable=True)
+    >>> obstacle_poses([wall, ball], [[(0.0, 0.0, 0.0)], [(0.5, 0.0, 0.1)]], 2).tolist()
+    [[[1.0, 2.0, 0.0], [0.0, 0.0, 0.0]], [[1.0, 2.0, 0.0], [0.5, 0.0, 0.1]]]
+    >>> obstacle_poses([wall], [], 3).strides[0]
+    0
+    """
+    k = len(obstacles)
+    static = np.array([(o.x, o.y, o.heading) for o in obstacles], dtype=float).reshape(k, 3)
+    moving = [i for i, o in enumerate(obstacles) if o.movable]
+    if not moving:
+        return np.broadcast_to(static, (n, k, 3))
+    poses = np.empty((n, k, 3))
+    poses[:] = static
+    poses[:, moving] = np.array(moving_rows, dtype=float).reshape(n, len(moving), 3)
+    return poses
+
+
+class NonFiniteState(ArithmeticError):
+    """A run's state stopped being finite (NaN or infinity): the physics diverged.
+
+    The loader's bounds keep degenerate bodies out, so this is a bug or a config built
+    past them in Python; either way the run stops with the body and the time, and no
+    NaN is ever written as data."""
+
+
+_BODIES = {
+    "pose": ("the robot", "pose (x, y, heading)"),
+    "twist": ("the robot", "twist (vx, vy, omega)"),
+    "wheel_speeds": ("the robot", "wheel speeds (lf, lb, rb, rf)"),
+    "wheel_forces": ("the robot", "wheel forces (lf, lb, rb, rf)"),
+    "wheel_angles": ("the robot", "encoder angles (lf, lb, rb, rf)"),
+    "powers": ("the robot", "motor powers (lf, lb, rb, rf)"),
+    "odometry": ("the robot", "odometry pose"),
+    "points_robot": ("a tracked point", "robot-frame position"),
+    "points_camera": ("a tracked point", "camera-frame position"),
+}
+
+
+def require_finite(config: ScenarioConfig, t: np.ndarray, fields: Mapping[str, np.ndarray | None]) -> None:
+    """NonFiniteState naming the first body and time whose state in `fields` (Trajectory
+    field names, rows at times `t`) is NaN or infinite; nothing if all is finite."""
+    for name, values in (("t", t), *fields.items()):
+        if values is None or values.size == 0:
+            continue
+        if values.ndim and values.strides[0] == 0:
+            values = values[:1]  # a broadcast (static obstacles): one row says it all
+        bad = ~np.isfinite(values)
+        if not bad.any():
+            continue
+        row = int(np.argmax(bad.reshape(len(values), -1).any(axis=1)))
+        at = f"t = {float(t[row]):.6g} s" if name != "t" else f"row {row}"
+        if name == "obstacle_poses":
+            k = int(np.argmax(bad[row].any(axis=-1)))
+            name_k = config.field.obstacles[k].name
+            body, what = f"field.obstacles[{k}]" + (f" ({name_k})" if name_k else ""), "pose (x, y, heading)"
+            shown = values[row, k]
+        elif name in ("points_robot", "points_camera"):
+            k = int(np.argmax(bad[row].any(axis=-1)))
+            body, what = f"tracked point {config.points[k].name!r}", _BODIES[name][1]
+            shown = values[row, k]
+        elif name == "t":
+            body, what, shown = "the run", "time", values[row:row + 1]
+        else:
+            (body, what), shown = _BODIES[name], values[row]
+        numbers = ", ".join(f"{v:.6g}" for v in np.ravel(shown).tolist())
+        raise NonFiniteState(f"{config.source}: the physics diverged at {at}: {body}'s {what} is not finite "
+                             f"({numbers}); the run stops here")
+
+
+def require_last_row_finite(config: ScenarioConfig, rows: Mapping[str, Sequence]) -> None:
+    """`require_finite` on the last of a simulation's recorded rows (lists of tuples under
+    Trajectory field names; `obstacle_poses` holding the movable obstacles' poses only)."""
+    fields = {name: np.array(rows[name][-1:], dtype=float) for name in ("pose", "twist", "wheel_speeds")}
+    fields["obstacle_poses"] = obstacle_poses(config.field.obstacles, rows["obstacle_poses"][-1:], 1)
+    require_finite(config, np.array(rows["t"][-1:], dtype=float), fields)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
 class Trajectory:
+    """A run's rows (see the module's table); every number in it is finite
+    (`NonFiniteState` otherwise, naming the body and the time)."""
+
     config: ScenarioConfig
     t: np.ndarray
     pose: np.ndarray
@@ -64,6 +156,9 @@ class Trajectory:
     points_camera: np.ndarray | None = None
     points_in_view: np.ndarray | None = None
     wheel_angles: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        require_finite(self.config, self.t, {name: getattr(self, name) for name in (*_BODIES, "obstacle_poses")})
 
     @property
     def point_names(self) -> tuple[str, ...]:
@@ -134,7 +229,8 @@ class Trajectory:
 
     def _obstacle_names(self) -> list[str]:
         names = [ob.name or f"obstacle{k}" for k, ob in enumerate(self.config.field.obstacles)]
-        return [n if names.count(n) == 1 else f"{n}_{k}" for k, n in enumerate(names)]
+        counts = Counter(names)
+        return [n if counts[n] == 1 else f"{n}_{k}" for k, n in enumerate(names)]
 
     def columns(self) -> dict[str, np.ndarray]:
         """Every column as written to CSV/JSON, in the scenario's units (`config.units`).
@@ -181,12 +277,18 @@ class Trajectory:
                 cols[f"{name}_camera_x"] = length(self.points_camera[:, k, 0])
                 cols[f"{name}_camera_y"] = length(self.points_camera[:, k, 1])
                 cols[f"{name}_camera_in_view"] = self.points_in_view[:, k]
+        poses = self.obstacle_poses
+        # Nothing movable: convert the one row there is and keep it a broadcast (see
+        # `obstacle_poses`), rather than thousands of constant columns of N rows each.
+        rows = poses[:1] if poses.strides[0] == 0 else poses
+        poses = np.broadcast_to(np.stack([length(rows[..., 0]), length(rows[..., 1]), angle(rows[..., 2])], -1),
+                                poses.shape)
         for k, name in enumerate(self._obstacle_names()):
             if {f"{name}_x", f"{name}_y", f"{name}_heading"} & cols.keys():
                 name = f"obstacle{k}_{name}"  # an obstacle called "odo" must not hide odo_x
-            cols[f"{name}_x"] = length(self.obstacle_poses[:, k, 0])
-            cols[f"{name}_y"] = length(self.obstacle_poses[:, k, 1])
-            cols[f"{name}_heading"] = angle(self.obstacle_poses[:, k, 2])
+            cols[f"{name}_x"] = poses[:, k, 0]
+            cols[f"{name}_y"] = poses[:, k, 1]
+            cols[f"{name}_heading"] = poses[:, k, 2]
         return cols
 
     def units(self) -> dict[str, str]:
@@ -206,22 +308,36 @@ class Trajectory:
             return [str(v) for v in values.tolist()]
         return [repr(float(v)) for v in values.tolist()]
 
+    def _csv_lines(self) -> Iterator[str]:
+        cols = self.columns()
+        header = io.StringIO()
+        csv.writer(header, lineterminator="\n").writerow(cols.keys())  # names may need quoting
+        yield header.getvalue()
+        # Numbers never need quoting, so rows are plain joins; a run of constant columns
+        # (static obstacles: thousands, maybe) is formatted and joined once for every row.
+        pieces: list[tuple[bool, list[str]]] = []  # (constant, cells): a run of constants, or a column
+        for values in map(np.asarray, cols.values()):
+            if len(values) > 1 and bool((values == values[0]).all()):
+                if not (pieces and pieces[-1][0]):
+                    pieces.append((True, []))
+                pieces[-1][1].append(self._cells(values[:1])[0])
+            else:
+                pieces.append((False, self._cells(values)))
+        row_pieces = [",".join(cells) if constant else cells for constant, cells in pieces]
+        for k in range(len(self)):
+            yield ",".join(p if isinstance(p, str) else p[k] for p in row_pieces) + "\n"
+
     def to_csv_text(self) -> str:
         """The CSV text: a header row of column names, then one row per sample.
 
         Floats are written with `repr`, so they read back to the same float.
         """
-        cols = self.columns()
-        cells = [self._cells(np.asarray(v)) for v in cols.values()]
-        buffer = io.StringIO()
-        writer = csv.writer(buffer, lineterminator="\n")
-        writer.writerow(cols.keys())
-        writer.writerows(zip(*cells))
-        return buffer.getvalue()
+        return "".join(self._csv_lines())
 
     def write_csv(self, path: str | os.PathLike[str]) -> None:
-        """Write `to_csv_text()` to `path` atomically."""
-        write_text_atomic(path, self.to_csv_text())
+        """Write `to_csv_text()` to `path` atomically, a row at a time."""
+        with atomic_path(path) as tmp, tmp.open("w", encoding="utf-8", newline="") as fh:
+            fh.writelines(self._csv_lines())
 
     def to_dict(self) -> dict:
         """Name, units and every column (as lists), in the scenario's units."""

@@ -161,12 +161,14 @@ def _add_floor_friction(space: pymunk.Space, body: pymunk.Body, friction_force: 
 
 @dataclass(slots=True)
 class World:
-    """The space with its walls and obstacles, in `field.obstacles` order."""
+    """The space with its walls and obstacles, in `field.obstacles` order; `moving` are
+    the movable ones (the only poses worth recording: a static obstacle stays put)."""
 
     space: pymunk.Space
     field: FieldConfig
     walls: list[pymunk.Shape]
     obstacles: list[ObstacleBody]
+    moving: list[ObstacleBody]
 
 
 def build_world(field: FieldConfig, source: str = "<memory>") -> World:
@@ -181,4 +183,4 @@ def build_world(field: FieldConfig, source: str = "<memory>") -> World:
         _add_obstacle(space, ob, f"{source}: field.obstacles[{k}]" + (f" ({ob.name})" if ob.name else ""))
         for k, ob in enumerate(field.obstacles)
     ]
-    return World(space, field, walls, obstacles)
+    return World(space, field, walls, obstacles, [ob for ob in obstacles if ob.obstacle.movable])

@@ -113,7 +113,10 @@ class TrajectorySampler:
         self._slip = np.asarray(trajectory.slip, dtype=bool)
         self._odometry = _unwrap_last(trajectory.odometry)
         self._contacts = np.asarray(trajectory.contacts)
-        self._obstacles = _unwrap_last(trajectory.obstacle_poses)
+        poses = trajectory.obstacle_poses
+        # Nothing movable: one broadcast pose per obstacle (sandbox.trajectory.obstacle_poses),
+        # nothing to unwrap, and 10,000 static obstacles need not be copied onto every row.
+        self._obstacles = poses if poses.strides[0] == 0 else _unwrap_last(poses)
         self._in_view = None if trajectory.points_in_view is None else np.asarray(trajectory.points_in_view, bool)
 
     def extend(self, rows: Trajectory) -> None:

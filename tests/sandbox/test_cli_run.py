@@ -226,6 +226,7 @@ def _fake_render(monkeypatch, warn=None):
     """Stand-in renderer: writes the files `run` expects, optionally warning as it goes."""
     import warnings
 
+    import sandbox.plots
     import sandbox.render
 
     def export_video(trajectory, path, **kwargs):
@@ -240,8 +241,13 @@ def _fake_render(monkeypatch, warn=None):
         (folder / "final.png").write_bytes(b"png")
         return [folder / "final.png"]
 
+    def plot_trajectory(trajectory, path, **kwargs):
+        path.write_bytes(b"png")
+        return path
+
     monkeypatch.setattr(sandbox.render, "export_video", export_video)
     monkeypatch.setattr(sandbox.render, "write_snapshots", write_snapshots)
+    monkeypatch.setattr(sandbox.plots, "plot_trajectory", plot_trajectory)
 
 
 def test_render_warnings_are_one_clean_line_and_do_not_leak(tmp_path, monkeypatch, capsys):

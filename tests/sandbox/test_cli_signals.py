@@ -57,9 +57,9 @@ def _wait_for(condition, proc: subprocess.Popen, what: str, timeout: float = 30.
 
 
 def _ended_cleanly(proc: subprocess.Popen, signum: int, workdir: Path) -> str:
-    _, err = proc.communicate(timeout=30)
+    out, err = proc.communicate(timeout=30)
     code, word = CODES[signum]
-    assert proc.returncode == code, err
+    assert proc.returncode == code, f"stdout: {out!r}, stderr: {err!r}"
     assert "Traceback" not in err
     assert err.splitlines()[-1].startswith(f"sandbox: {word}")
     left = [p for p in workdir.rglob("*") if ".partial" in p.name or p.name.startswith(STAGING_PREFIX)]
@@ -145,3 +145,26 @@ def test_deferred_signals_deliver_the_first_on_the_way_out():
             time.sleep(0.01)
             reached = True
     assert reached and type(caught.value) is KeyboardInterrupt
+
+
+def test_a_signal_inside_a_pymunk_callback_is_not_lost():
+    """cffi prints and drops an exception raised in a callback; the signal waits until
+    the callback has returned, and then raises."""
+    import pymunk
+
+    space = pymunk.Space()
+    body = pymunk.Body(1.0, 1.0)
+    space.add(body, pymunk.Circle(body, 1.0), pymunk.Circle(space.static_body, 1.0))
+    space.step(0.01)  # the two circles overlap: one arbiter
+    seen = []
+
+    def each(arbiter):
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(0.01)  # the handler has run by now, inside the callback
+        seen.append(arbiter)
+
+    with handled_signals(), pytest.raises(Terminated):
+        body.each_arbiter(each)
+        assert len(seen) == 1
+        time.sleep(1.0)  # the retry raises well before this ends
+        pytest.fail("the signal was lost")
