@@ -1,9 +1,16 @@
 """Checks across fields, on the SI config: what no single key can be wrong about alone.
 
 The footprint inside the field and clear of obstacles, obstacles inside the field, goto
-targets, snapshot and expectation times, name clashes, rates, motor currents. Lengths in
-messages are in the config's units. `skip` names the parts of a file that did not read
-(their checks would only repeat the problem), so every check runs on what did.
+targets, snapshot and expectation times, name clashes, rates, motor currents, commands too
+short for one control tick, and the run's work. Lengths in messages are in the config's
+units. `skip` names the parts of a file that did not read (their checks would only repeat
+the problem), so every check runs on what did.
+
+The work budget: a run may take at most `MAX_SUBSTEPS` pymunk steps per physics step, at
+most `MAX_WORK` body-steps (physics steps x substeps x bodies, the robot's wheel model
+counted as `ROBOT_BODIES` bodies: about a microsecond and a half each, so a couple of CPU
+minutes) and at most `MAX_RECORDED` recorded numbers (control ticks x the values a row
+holds: pose, twist, wheels, tracked points, moving obstacles; 8 bytes each).
 """
 
 from __future__ import annotations
@@ -16,12 +23,17 @@ import numpy as np
 from kinematics import Transform
 from sandbox import geometry
 from sandbox.checks import fmt_number
-from sandbox.config import MAX_SECONDS, GotoCommand, Obstacle, ScenarioConfig
+from sandbox.config import MAX_SECONDS, GotoCommand, Obstacle, ScenarioConfig, WaitCommand, whole_steps
 from sandbox.scenario.model import expectation_keys
 from sandbox.scenario import problems
 from sandbox.scenario.problems import LAST, path_text, show
 
 CROSS = (problems.CROSS,)
+
+MAX_SUBSTEPS = 100
+MAX_WORK = 1e8
+ROBOT_BODIES = 10
+MAX_RECORDED = 5e7
 
 
 def spelt(x: float) -> float | int:
@@ -121,6 +133,14 @@ def config_problems(
             if when != "end" and when > cfg.end_time + 1e-9:
                 add(("render", "snapshots", i), f"must be within the run, 0 to {fmt_number(cfg.end_time)} s (got {fmt_number(when)})", CROSS)
 
+    if not skip & {"sim", "robot", "commands", "duration", "field.obstacles"}:
+        out.extend(work_problems(cfg))
+    for i, c in enumerate(cfg.commands if not skip & {"sim", "commands"} else ()):
+        seconds, key = (c.timeout, "timeout") if isinstance(c, GotoCommand) else (c.duration, "wait" if isinstance(c, WaitCommand) else "duration")
+        if whole_steps(seconds, sim.control_hz) == 0:
+            add(("commands", i, key), f"is shorter than half a control tick, 1/control_hz = {1 / sim.control_hz:.3g} s, so it would "
+                f"never run (got {got(seconds)})", CROSS)  # fmt: skip
+
     start = robot.start
     start_got = (f"{{ {xy(start.x, start.y)}, heading = {fmt_number(round(u.angle_from_si(start.theta), 4))} }}")
     corners = outline(Obstacle(x=start.x, y=start.y, heading=start.theta, width=robot.length, height=robot.width))[1]
@@ -152,6 +172,33 @@ def config_problems(
         if not e.targets:
             add(loc, "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
                 "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading", (*loc, LAST))  # fmt: skip
+    return out
+
+
+def work_problems(cfg: ScenarioConfig) -> list[tuple[tuple[Any, ...], str, tuple[Any, ...]]]:
+    """The run's estimated work against the budget (see the module's docstring)."""
+    from sandbox.physics.robot import physics_substeps
+
+    sim, motor = cfg.sim, cfg.robot.motor
+    substeps = physics_substeps(cfg.robot, sim.physics_hz)
+    if substeps > MAX_SUBSTEPS:
+        return [(("robot", "motor"), f"with free_speed_rpm = {fmt_number(motor.free_speed_rpm)} and stall_torque = "
+                 f"{fmt_number(motor.stall_torque)} N m the wheel model needs {substeps} substeps per physics step at "
+                 f"sim.physics_hz = {fmt_number(sim.physics_hz)} (at most {MAX_SUBSTEPS}): a slower motor or wheel, or a "
+                 "higher physics_hz", CROSS)]  # fmt: skip
+    steps, bodies = cfg.end_time * sim.physics_hz, ROBOT_BODIES + len(cfg.field.obstacles)
+    work = steps * substeps * bodies
+    out = []
+    if work > MAX_WORK:
+        out.append((("sim", "physics_hz"), f"the run is {fmt_number(steps)} physics steps x {substeps} substeps x {bodies} "
+                    f"bodies = {work:.3g} body-steps, over the budget of {MAX_WORK:.3g}: shorten it (duration, the "
+                    "commands), lower physics_hz or use fewer field.obstacles", CROSS))  # fmt: skip
+    values = 40 + 4 * len(cfg.points) + 3 * sum(ob.movable for ob in cfg.field.obstacles)
+    rows = cfg.end_time * sim.control_hz
+    if rows * values > MAX_RECORDED:
+        out.append((("sim", "control_hz"), f"the run records {fmt_number(rows)} control ticks x {values} values = "
+                    f"{rows * values:.3g} numbers, over the budget of {MAX_RECORDED:.3g}: shorten it, lower control_hz or "
+                    "track fewer points", CROSS))  # fmt: skip
     return out
 
 

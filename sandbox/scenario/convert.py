@@ -12,6 +12,7 @@ import re
 from collections.abc import Iterable, Mapping
 from dataclasses import replace
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 from pydantic import BaseModel, ValidationError
@@ -26,133 +27,120 @@ from sandbox.scenario.checks import config_problems, expect_at_problem, run_end
 from sandbox.scenario.problems import SET_SOURCE, Located, Problem, ScenarioError, path_text, show, translate, walk
 
 
-class _Units:
-    """Reads a table's values in SI: given in the file's units, or an SI default."""
+def _si(t: BaseModel, base: Any, u: c.Units, **rename: str) -> dict[str, Any]:
+    """SI values of `t`'s keys that the config `base` has too: a key the file gives, from the
+    file's units; one it leaves out, `base`'s value."""
+    out = {}
+    for key, f in type(t).model_fields.items():
+        name = rename.get(key, key)
+        value = getattr(t, key)
+        if not hasattr(base, name) or isinstance(value, (BaseModel, list)):
+            continue
+        num = next((x for x in f.metadata if isinstance(x, m.Num)), None)
+        k = num.factor(u) if num is not None else 1.0
+        default = getattr(base, name)
+        if key in t.model_fields_set:
+            out[name] = value if num is None or num.kind is None else value * k
+        else:  # out to the file's units and back, as the first loader did: bit for bit the same runs
+            out[name] = default if num is None or num.kind is None else default / k * k
+    return out
 
-    def __init__(self, units: c.Units):
-        self.u = units
 
-    def length(self, table: BaseModel | None, key: str, default_si: float) -> float:
-        given = table is not None and key in table.model_fields_set
-        # A default goes out to the file's units and back, as the first loader did: bit for bit the same runs.
-        return self.u.length_to_si(getattr(table, key) if given else self.u.length_from_si(default_si))
-
-    def angle(self, table: BaseModel | None, key: str, default_si: float) -> float:
-        given = table is not None and key in table.model_fields_set
-        return self.u.angle_to_si(getattr(table, key) if given else self.u.angle_from_si(default_si))
+def _pose(t: BaseModel, u: c.Units) -> dict[str, float]:
+    return _si(t, SimpleNamespace(x=0.0, y=0.0, heading=0.0), u)
 
 
-def _given(table: BaseModel, key: str, default: Any) -> Any:
-    return getattr(table, key) if key in table.model_fields_set else default
-
-
-def _robot(r: m.Robot, si: _Units) -> c.RobotConfig:
+def _robot(r: m.Robot, u: c.Units) -> c.RobotConfig:
     from sandbox import presets  # imported late: it reads the preset files
 
     base = presets.robot_preset(r.preset) if r.preset is not None else c.RobotConfig()
-    motor_base = presets.motor_preset(r.motor.preset) if r.motor.preset is not None else base.motor
     mt = r.motor
-    numbers = ("free_speed_rpm", "stall_torque", "stall_current", "free_current", "voltage")
+    motor_base = presets.motor_preset(mt.preset) if mt.preset is not None else base.motor
     # Numbers given without a preset make a motor of the file's own: naming it after the
     # default preset would blame that motor in messages about this one.
-    own = mt.preset is None and any(k in mt.model_fields_set for k in numbers)
-    motor = replace(motor_base, name=_given(mt, "name", mt.preset or ("custom" if own else motor_base.name)),
-                    **{k: float(_given(mt, k, getattr(motor_base, k))) for k in numbers})  # fmt: skip
+    own = mt.preset is None and bool(mt.model_fields_set - {"preset", "name"})
+    motor = replace(motor_base, **{**_si(mt, motor_base, u), "name": _given(mt, "name", mt.preset or ("custom" if own else motor_base.name))})
     camera = base.camera
     if "camera" in r.model_fields_set:
-        cam, d = r.camera, base.camera or c.CameraConfig()
-        camera = c.CameraConfig(x=si.length(cam, "x", d.x), y=si.length(cam, "y", d.y), heading=si.angle(cam, "heading", d.heading),
-                                fov=si.angle(cam, "fov", d.fov), range=si.length(cam, "range", d.range))  # fmt: skip
-    lengths = {k: si.length(r, k, getattr(base, k)) for k in ("length", "width", "wheel_radius", "half_track", "half_wheelbase")}
-    start = r.start
-    return replace(
-        base, **lengths, name=_given(r, "name", r.preset or base.name), mass=float(_given(r, "mass", base.mass)),
-        friction=float(_given(r, "friction", base.friction)), zero_power=_given(r, "zero_power", base.zero_power),
-        battery_voltage=_given(r, "battery_voltage", base.battery_voltage), encoder_cpr=_given(r, "encoder_cpr", base.encoder_cpr),
-        encoder_noise=si.angle(r, "encoder_noise", base.encoder_noise), motor=motor, camera=camera,
-        start=Pose(si.length(start, "x", 0.0), si.length(start, "y", 0.0), si.angle(start, "heading", 0.0)),
-    )  # fmt: skip
+        camera = c.CameraConfig(**_si(r.camera, base.camera or c.CameraConfig(), u))
+    start = _pose(r.start, u)
+    return replace(base, **{**_si(r, base, u), "name": _given(r, "name", r.preset or base.name), "motor": motor, "camera": camera,
+                            "start": Pose(start["x"], start["y"], start["heading"])})  # fmt: skip
 
 
-def _obstacle(o: m.Box | m.Circle | m.Polygon, si: _Units) -> c.Obstacle:
-    d = c.Obstacle()
-    size = {"box": ("width", "height"), "circle": ("radius",)}.get(o.shape, ())
+def _obstacle(o: m.Box | m.Circle | m.Polygon, u: c.Units) -> c.Obstacle:
     points = ()
     if isinstance(o, m.Polygon):
         # Kept in hull order (counter-clockwise, no repeats), so what is drawn is what collides
         # even when the file lists the corners crossing over.
-        points = tuple(geometry.convex_hull([(si.u.length_to_si(x), si.u.length_to_si(y)) for x, y in o.points]))
-    return c.Obstacle(shape=o.shape, x=si.length(o, "x", 0.0), y=si.length(o, "y", 0.0), heading=si.angle(o, "heading", 0.0),
-                      points=points, movable=o.movable, mass=float(_given(o, "mass", d.mass)),
-                      floor_friction=float(_given(o, "friction", d.floor_friction)), name=o.name,
-                      **{k: si.length(o, k, 0.0) for k in size})  # fmt: skip
+        points = tuple(geometry.convex_hull([(u.length_to_si(x), u.length_to_si(y)) for x, y in o.points]))
+    return c.Obstacle(**{**_si(o, c.Obstacle(), u, friction="floor_friction"), "shape": o.shape, "points": points})
 
 
-def _tolerance(si: _Units, tol: m.Tolerance | None, position: float, heading: float) -> tuple[float, float]:
+def _tolerance(u: c.Units, tol: m.Tolerance | None, position: float, heading: float) -> tuple[float, float]:
     if tol is None:
         return position, heading
-    return si.length(tol, "position", position), si.angle(tol, "heading", heading)
+    values = _si(tol, SimpleNamespace(position=position, heading=heading), u)
+    return values["position"], values["heading"]
 
 
-def _command(cmd: Any, si: _Units) -> c.Command:
+def _command(cmd: Any, u: c.Units) -> c.Command:
     if isinstance(cmd, m.WaitCommand):
         return c.WaitCommand(duration=cmd.wait)
     if isinstance(cmd, m.PowerCommand):
         return c.PowerCommand(powers=tuple(cmd.power), duration=cmd.duration)
     if isinstance(cmd, m.DriveCommand):
         a = cmd.drive
-        return c.DriveCommand(forward=float(_given(a, "forward", 0.0)), strafe=float(_given(a, "strafe", 0.0)),
-                              turn=float(_given(a, "turn", 0.0)), frame=cmd.frame or a.frame or "robot",
-                              duration=cmd.duration if cmd.duration is not None else a.duration)  # fmt: skip
+        return c.DriveCommand(**{**_si(a, c.DriveCommand(), u), "frame": cmd.frame or a.frame or "robot",
+                                 "duration": cmd.duration if cmd.duration is not None else a.duration})  # fmt: skip
     a, d = cmd.goto, c.GotoCommand(0.0, 0.0, 0.0)
-    tol = cmd.tolerance if cmd.tolerance is not None else a.tolerance
     timeout = cmd.timeout if cmd.timeout is not None else a.timeout
-    position, heading = _tolerance(si, tol, d.position_tolerance, d.heading_tolerance)
-    return c.GotoCommand(x=si.length(a, "x", 0.0), y=si.length(a, "y", 0.0), heading=si.angle(a, "heading", 0.0),
-                         timeout=d.timeout if timeout is None else timeout, position_tolerance=position, heading_tolerance=heading)
+    position, heading = _tolerance(u, cmd.tolerance if cmd.tolerance is not None else a.tolerance, d.position_tolerance, d.heading_tolerance)
+    return c.GotoCommand(**{k: v for k, v in _pose(a, u).items()}, timeout=d.timeout if timeout is None else timeout, position_tolerance=position,
+                         heading_tolerance=heading)  # fmt: skip
 
 
 def _render(r: m.Render) -> c.RenderConfig:
     d = c.RenderConfig()
-    layers = r.layers
-    if isinstance(layers, str):
-        layers = [v.strip() for v in layers.split(",") if v.strip()]
+    layers = [v.strip() for v in r.layers.split(",") if v.strip()] if isinstance(r.layers, str) else r.layers
     snapshots = [r.snapshots] if isinstance(r.snapshots, str) else r.snapshots
-    return c.RenderConfig(
-        width=_given(r, "width", d.width), fps=float(_given(r, "fps", d.fps)), gif=r.gif,
-        layers=d.layers if layers is None else tuple(layer for layer in LAYERS if layer in layers),
-        snapshots=d.snapshots if snapshots is None else tuple(s if s == "end" else float(s) for s in snapshots),
-    )  # fmt: skip
+    return c.RenderConfig(**{
+        **_si(r, d, c.Units()),
+        "layers": d.layers if layers is None else tuple(layer for layer in LAYERS if layer in layers),
+        "snapshots": d.snapshots if snapshots is None else tuple(s if s == "end" else float(s) for s in snapshots),
+    })  # fmt: skip
 
 
-def _expect(e: m.Expect, si: _Units, keys: tuple[str, ...]) -> c.Expectation:
+def _expect(e: m.Expect, u: c.Units, keys: tuple[str, ...]) -> c.Expectation:
     d = c.Expectation()
-    position, heading = _tolerance(si, e.tolerance, d.position, d.heading)
+    position, heading = _tolerance(u, e.tolerance, d.position, d.heading)
     values = {**{k: getattr(e, k) for k in e.model_fields_set if k in m.POSE_KEYS + m.ODOMETRY_KEYS}, **(e.model_extra or {})}
     targets = tuple(
-        (k, si.u.length_to_si(values[k]) if m.quantity_kind(k) in ("length", "speed") else si.u.angle_to_si(values[k]))
+        (k, u.length_to_si(values[k]) if m.quantity_kind(k) in ("length", "speed") else u.angle_to_si(values[k]))
         for k in keys if k in values
-    )
+    )  # fmt: skip
     return c.Expectation(at=e.at if e.at == "end" else float(e.at), targets=targets, position=position, heading=heading)
 
 
 def to_config(s: m.Scenario, source: str, name: str, obstacle_names: Iterable[str] = ()) -> c.ScenarioConfig:
     """The SI config of a validated file."""
-    si = _Units(c.Units(length=s.units.length, angle=s.units.angle))
-    sim = c.SimConfig()
-    physics = float(_given(s.sim, "physics_hz", sim.physics_hz))
+    u = c.Units(length=s.units.length, angle=s.units.angle)
+    sim = _si(s.sim, c.SimConfig(), u)
     # Unset, the control rate is 50 Hz, or the physics rate if that is lower.
-    control = float(_given(s.sim, "control_hz", min(sim.control_hz, physics)))
-    field = c.FieldConfig(size=si.length(s.field, "size", c.FieldConfig().size), walls=s.field.walls,
-                          obstacles=tuple(_obstacle(o, si) for o in s.field.obstacles))  # fmt: skip
-    points = tuple(c.TrackedPoint(p.name, si.length(p, "x", 0.0), si.length(p, "y", 0.0)) for p in s.points)
+    sim["control_hz"] = float(s.sim.control_hz) if "control_hz" in s.sim.model_fields_set else min(sim["control_hz"], sim["physics_hz"])
+    points = tuple(c.TrackedPoint(**_si(p, SimpleNamespace(name="", x=0.0, y=0.0), u)) for p in s.points)
     keys = m.expectation_keys([p.name for p in points], dict.fromkeys(obstacle_names))
     return c.ScenarioConfig(
         name=_given(s, "name", name), description=s.description, source=source, duration=s.duration, seed=s.seed,
-        units=si.u, sim=c.SimConfig(physics_hz=physics, control_hz=control), field=field, robot=_robot(s.robot, si),
-        points=points, commands=tuple(_command(x, si) for x in s.commands), render=_render(s.render),
-        expect=tuple(_expect(e, si, keys) for e in s.expect),
+        units=u, sim=c.SimConfig(**sim), robot=_robot(s.robot, u), points=points,
+        field=c.FieldConfig(**_si(s.field, c.FieldConfig(), u), obstacles=tuple(_obstacle(o, u) for o in s.field.obstacles)),
+        commands=tuple(_command(x, u) for x in s.commands), render=_render(s.render),
+        expect=tuple(_expect(e, u, keys) for e in s.expect),
     )  # fmt: skip
+
+
+def _given(table: BaseModel, key: str, default: Any) -> Any:
+    return getattr(table, key) if key in table.model_fields_set else default
 
 
 # ----------------------------------------------------------------------------- the whole way
@@ -223,7 +211,12 @@ def parse_scenario(data: Mapping[str, Any], source: str = "<memory>", *, set_pat
     found: list[Located] = []
     doc, skip, index = dict(data), set(), {}
     names = _obstacle_names(data)
-    context = {"expect_keys": m.expectation_keys(_point_names(data), dict.fromkeys(names))}
+    try:  # lengths are checked in the file's units
+        units = m.UnitsTable.model_validate(data.get("units", {}))
+    except ValidationError:
+        units = m.UnitsTable()
+    context = {"expect_keys": m.expectation_keys(_point_names(data), dict.fromkeys(names)),
+               "units": c.Units(length=units.length, angle=units.angle)}  # fmt: skip
     try:
         s: m.Scenario | None = m.Scenario.model_validate(doc, context=context)
     except ValidationError as err:

@@ -1,13 +1,15 @@
 """The scenario file, declared once: pydantic models in the file's own units.
 
-Lengths are in the file's ``[units] length`` and angles in its ``[units] angle``; a default
-shown here is in inches and degrees (and converts as such whatever the file's units).
-`sandbox.scenario.convert` turns a validated `Scenario` into the SI `ScenarioConfig`.
+A `Length` is in the file's ``[units] length`` and an `Angle` in its ``[units] angle``; a
+default shown here is in inches and degrees, and converts as such whatever the file's units.
+Physical bounds (`sane`, SI) keep degenerate bodies from pymunk. `sandbox.scenario.convert`
+turns a validated `Scenario` into the SI `ScenarioConfig`.
 """
 
 from __future__ import annotations
 
 import difflib
+import math
 import re
 from collections.abc import Mapping
 from typing import Annotated, Any, ClassVar, Literal
@@ -15,48 +17,69 @@ from typing import Annotated, Any, ClassVar, Literal
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, model_validator
 from pydantic_core import core_schema
 
-from sandbox.checks import fmt_number, number_problem
-from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS
-from sandbox.scenario.problems import LAST, choice_message, issue, issues, show
+from sandbox.checks import bounds_text, fmt_number, number_problem
+from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS, Units
+from sandbox.scenario.problems import LAST, choice_message, issue, issues, show, suggest
 
 PLAIN_NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
 
 
 class Num:
-    """A number field: finite, within bounds, an integer if asked; `cap` is a further upper
-    bound with its own words ("must be at most 3600 s"). The one number check of the file."""
+    """A number: finite, within `gt`/`ge`/`lt`/`le` (in the file's units, or SI with
+    `si_bounds`), an integer if asked, and within `sane` (SI) for the physics to mean
+    anything. `kind` "length" or "angle" converts with the file's units; `unit` names others."""
 
-    def __init__(self, *, gt=None, ge=None, lt=None, le=None, integer=False, cap=None, unit=""):
-        self.bounds = dict(gt=gt, ge=ge, lt=lt, le=le)
-        self.integer, self.cap, self.unit = integer, cap, unit
+    def __init__(self, *, gt=None, ge=None, lt=None, le=None, integer=False, kind=None, unit="", sane=None, si_bounds=False):
+        self.bounds, self.integer, self.kind, self.unit = dict(gt=gt, ge=ge, lt=lt, le=le), integer, kind, unit
+        self.sane, self.si_bounds = sane or (None, None), si_bounds
 
     def __get_pydantic_core_schema__(self, source, handler):
-        return core_schema.no_info_plain_validator_function(self.validate)
+        return core_schema.with_info_plain_validator_function(self.validate)
 
     def __get_pydantic_json_schema__(self, schema, handler):
         names = dict(gt="exclusiveMinimum", ge="minimum", lt="exclusiveMaximum", le="maximum")
         out = {"type": "integer" if self.integer else "number"}
-        out.update({names[k]: v for k, v in self.bounds.items() if v is not None})
-        if self.cap is not None:
-            out["maximum"] = self.cap
+        out.update({names[k]: v for k, v in self.bounds.items() if v is not None and not (self.si_bounds and k in "ltle")})
+        lo, hi = self.sane if self.kind is None else (None, None)  # a length's bounds depend on the file's units
+        out.update({k: v for k, v in (("minimum", lo), ("maximum", hi)) if v is not None})
         return out
 
-    def validate(self, value):
-        problem = number_problem(value, integer=self.integer, **self.bounds)
+    def factor(self, units: Units) -> float:
+        return {"length": units.metres_per_length, "angle": units.radians_per_angle}.get(self.kind, 1.0)
+
+    def validate(self, value, info=None):
+        units = ((info.context if info is not None else None) or {}).get("units", Units())
+        f = self.factor(units) if self.si_bounds else 1.0
+        problem = number_problem(value, integer=self.integer, **{k: v if v is None else v / f for k, v in self.bounds.items()})
         if problem:
             raise issue(f"{problem} (got {show(value)})")
         number = int(value) if self.integer else float(value)
-        if self.cap is not None and number > self.cap:
-            raise issue(f"must be at most {fmt_number(self.cap)} {self.unit} (got {show(value)})")
+        # The bounds in the file's units, as the message writes them, so the message and the check agree.
+        lo, hi = (None if b is None else float(fmt_number(b / self.factor(units))) for b in self.sane)
+        if (lo is not None and not number >= lo) or (hi is not None and not number <= hi):
+            unit = {"length": units.length, "angle": units.angle}.get(self.kind, self.unit)
+            where = f"within [{fmt_number(lo)}, {fmt_number(hi)}]" if lo is not None and hi is not None else (
+                f"at least {fmt_number(lo)}" if lo is not None else f"at most {fmt_number(hi)}")  # fmt: skip
+            raise issue(f"must be {where} {unit} (got {show(value)})".replace("  (", " ("))
         return number
+
+    def describe(self) -> str:
+        """The bounds for a person, as the README table shows them."""
+        unit = {"length": "(length)", "angle": "(angle)"}.get(self.kind, self.unit)
+        lo, hi = self.sane if self.kind is None else (None, None)
+        bounds = {k: v for k, v in self.bounds.items() if v is not None and not self.si_bounds}
+        text = bounds_text(**bounds) if bounds else ""
+        if lo is not None or hi is not None:
+            text = bounds_text(ge=lo, le=hi)
+        return " ".join(x for x in (unit, text) if x)
 
 
 class Check:
-    """A field checked by `test(value) -> problem or None` before (or, `after`, once typed;
+    """A value checked by `test(value) -> problem or None` before (or, `after`, once typed;
     or, `soft`, beside) the rest of its validation; `then` maps a value that passed."""
 
-    def __init__(self, test, after=False, schema: Mapping[str, Any] | None = None, then=None, soft=False):
-        self.test, self.after, self.schema, self.then, self.soft = test, after, dict(schema or {}), then, soft
+    def __init__(self, test, after=False, schema: Any = None, then=None, soft=False):
+        self.test, self.after, self.schema, self.then, self.soft = test, after, schema or {}, then, soft
 
     def __get_pydantic_core_schema__(self, source, handler):
         if self.soft:
@@ -64,18 +87,9 @@ class Check:
         kind = core_schema.no_info_after_validator_function if self.after else core_schema.no_info_before_validator_function
         return kind(self.validate, handler(source))
 
-    def beside(self, value, handler):
-        problem = self.test(value)
-        try:
-            out = handler(value)
-        except ValidationError as err:
-            raise issues([], also=err) if problem is None else issues([], also=problem, more=err) from None
-        if problem is not None:
-            raise problem
-        return out
-
     def __get_pydantic_json_schema__(self, schema, handler):
-        return {**handler(schema), **self.schema}
+        inner = handler(schema)
+        return self.schema(inner) if callable(self.schema) else {**inner, **self.schema}
 
     def validate(self, value):
         problem = self.test(value)
@@ -83,35 +97,56 @@ class Check:
             raise problem if isinstance(problem, Exception) else issue(f"{problem} (got {show(value)})")
         return value if self.then is None else self.then(value)
 
+    def beside(self, value, handler):
+        problem = self.test(value)
+        try:
+            out = handler(value)
+        except ValidationError as err:
+            raise issues([], also=problem, more=err) from None
+        if problem is not None:
+            raise problem
+        return out
+
 
 def choice(*values: str, synonyms: Mapping[str, str] | None = None) -> Any:
     def test(v):
         return None if isinstance(v, str) and v in values else issue(choice_message(v, values, synonyms))
 
-    return Annotated[str, Check(test), Field(json_schema_extra={"enum": list(values)})]
+    return Annotated[str, Check(test, schema={"enum": list(values)})]
 
 
 def plain_name(message: str, empty: bool = True) -> Any:
-    def test(v):
-        return None if (empty and not v) or re.fullmatch(PLAIN_NAME, v) else message
-
-    return Annotated[str, Check(test, after=True, schema={"pattern": PLAIN_NAME})]
+    return Annotated[str, Check(lambda v: None if (empty and not v) or re.fullmatch(PLAIN_NAME, v) else message,
+                                after=True, schema={"pattern": PLAIN_NAME})]  # fmt: skip
 
 
 def shaped(test, message: str) -> Check:
     return Check(lambda v: None if test(v) else message)
 
 
-def _is_table(v) -> bool:
-    return isinstance(v, Mapping)
+def _unknown(v: Mapping, keys: tuple[str, ...], here: str) -> list:
+    from sandbox.scenario.problems import table_homes
+
+    return [((k,), f"{suggest(str(k), keys, here, *table_homes(Scenario))} (got {show(x)})") for k, x in v.items() if k not in keys]
 
 
 Number = Annotated[float, Num()]
-Positive = Annotated[float, Num(gt=0)]
-Seconds = Annotated[float, Num(gt=0, cap=MAX_SECONDS, unit="s")]
-Unit = Annotated[float, Num(ge=-1, le=1)]
-Rate = Annotated[float, Num(gt=0, le=100_000)]
-Friction = Annotated[float, Num(gt=0, le=10)]
+Coord = Annotated[float, Num(kind="length")]
+Vertex = Annotated[float, Num(kind="length", sane=(-1000.0, 1000.0))]
+Angle = Annotated[float, Num(kind="angle")]
+Seconds = Annotated[float, Num(gt=0, unit="s", sane=(None, MAX_SECONDS))]
+Power = Annotated[float, Num(ge=-1, le=1)]
+Rate = Annotated[float, Num(gt=0, le=100_000, unit="Hz", sane=(1.0, None))]
+
+
+def Size(lo: float | None = None, hi: float | None = 1e6) -> Any:  # noqa: N802 - a type, read like one
+    """A positive length, within [lo, hi] m for the physics to mean anything."""
+    return Annotated[float, Num(gt=0, kind="length", sane=(lo, hi))]
+
+
+def Amount(unit: str, lo=None, hi=None, **bounds) -> Any:  # noqa: N802
+    """A positive quantity in `unit` (or one with other `bounds`), within [lo, hi]."""
+    return Annotated[float, Num(**(bounds or {"gt": 0}), unit=unit, sane=(lo, hi))]
 
 
 class Table(BaseModel):
@@ -121,100 +156,97 @@ class Table(BaseModel):
     _inline: ClassVar[bool] = False
 
 
+def F(default: Any = ..., text: str = "") -> Any:  # noqa: N802 - pydantic's Field, shorter
+    return Field(default, description=text)
+
+
 # ----------------------------------------------------------------------------- tables
 
+_LENGTH_WORDS = {"inch": "in", "inches": "in", "feet": "ft", "foot": "ft", "metre": "m", "metres": "m", "meter": "m",
+                 "meters": "m", "centimetres": "cm", "centimeters": "cm", "millimetres": "mm", "millimeters": "mm"}  # fmt: skip
 
-class Units(Table):
-    length: choice(*LENGTH_UNITS, synonyms={"inch": "in", "inches": "in", "feet": "ft", "foot": "ft", "metres": "m", "meters": "m", "millimetres": "mm", "centimetres": "cm"}) = Field("in", description="Length unit of every length in the file")  # type: ignore[valid-type]  # noqa: E501
-    angle: choice(*ANGLE_UNITS, synonyms={"degree": "deg", "degrees": "deg", "radian": "rad", "radians": "rad"}) = Field("deg", description="Angle unit of every angle in the file")  # type: ignore[valid-type]  # noqa: E501
+
+class UnitsTable(Table):
+    length: choice(*LENGTH_UNITS, synonyms=_LENGTH_WORDS) = F("in", "Unit of every length in the file")  # type: ignore[valid-type]
+    angle: choice(*ANGLE_UNITS, synonyms={"degrees": "deg", "degree": "deg", "radians": "rad"}) = F("deg", "Unit of every angle")  # type: ignore[valid-type]  # noqa: E501
 
 
 class Sim(Table):
-    physics_hz: Rate = Field(240, description="Physics steps per second (fixed step)")
-    control_hz: Rate = Field(None, description="Control ticks per second; at most physics_hz [50, or physics_hz if lower]")
+    physics_hz: Rate = F(240, "Physics steps per second (fixed; split further for fast robots)")
+    control_hz: Rate = F(None, "Control ticks per second, at most physics_hz [50, or physics_hz if lower]")
 
 
-_OBSTACLE_SHAPES = {"box": ("width", "height"), "circle": ("radius",), "polygon": ("points",)}
+_SHAPES = {"box": ("width", "height"), "circle": ("radius",), "polygon": ("points",)}
 
 
 class _Obstacle(Table):
     _keys: ClassVar = ("shape", "name", "x", "y", "heading", "movable", "mass", "friction", "width", "height", "radius", "points")
-    name: plain_name("must be a plain name (letters, digits, _)") = Field("", description="Name, for <name>_x/_y/_heading in [[expect]] and the CSV")  # type: ignore[valid-type]  # noqa: E501
-    x: Number = Field(0, description="Centre x, field frame")
-    y: Number = Field(0, description="Centre y, field frame")
-    heading: Number = Field(0, description="Turn of the obstacle's own frame")
-    movable: bool = Field(False, description="Pushed around by the robot (else fixed)")
-    mass: Positive = Field(0.5, description="Mass of a movable obstacle, kg")
-    friction: Annotated[float, Num(ge=0, le=10)] = Field(0.4, description="Friction with the floor (mu) of a movable obstacle")
+    name: plain_name("must be a plain name (letters, digits, _)") = F("", "Name, for <name>_x/_y/_heading in [[expect]]")  # type: ignore[valid-type]  # noqa: E501
+    x: Coord = F(0, "Centre x, field frame")
+    y: Coord = F(0, "Centre y, field frame")
+    heading: Angle = F(0, "Turn of the obstacle's own frame")
+    movable: bool = F(False, "Pushed around by the robot (else fixed)")
+    mass: Amount("kg", 0.001, 1e6) = F(0.5, "Mass of a movable obstacle")
+    friction: Amount("", ge=0, le=10) = F(0.4, "Friction coefficient with the floor, of a movable obstacle")
 
     @classmethod
     def foreign_key(cls, key: str, value: Any) -> str | None:
         shape = cls.model_fields["shape"].default
-        takes = _OBSTACLE_SHAPES[shape]
-        if key in {k for ks in _OBSTACLE_SHAPES.values() for k in ks}:
-            return f'does not apply to shape "{shape}" (it takes {", ".join(takes)})'
+        if key in {k for ks in _SHAPES.values() for k in ks}:
+            return f'does not apply to shape "{shape}" (it takes {", ".join(_SHAPES[shape])})'
         return None
 
 
 class Box(_Obstacle):
-    shape: Literal["box"] = Field("box", description='"box", "circle" or "polygon"')
-    width: Positive = Field(description="Side along the obstacle's x axis")
-    height: Positive = Field(description="Side along the obstacle's y axis")
+    shape: Literal["box"] = F("box", '"box", "circle" or "polygon"')
+    width: Size(0.001) = F(..., "Side along the obstacle's x axis")
+    height: Size(0.001) = F(..., "Side along the obstacle's y axis")
 
 
 class Circle(_Obstacle):
-    shape: Literal["circle"] = Field("circle", description='"box", "circle" or "polygon"')
-    radius: Positive = Field(description="Radius")
+    shape: Literal["circle"] = F("circle", '"box", "circle" or "polygon"')
+    radius: Size(0.001) = F(..., "Radius")
 
 
-def _polygon_problems(points) -> Exception | None:
-    from sandbox.scenario.checks import polygon_problem  # geometry of the hull
+def _convex(points) -> Exception | None:
+    from sandbox.scenario.checks import polygon_problem  # the hull's geometry
 
     found = polygon_problem(points)
     return None if found is None else issue(found[1], at=found[0])
 
 
 class Polygon(_Obstacle):
-    shape: Literal["polygon"] = Field("polygon", description='"box", "circle" or "polygon"')
+    shape: Literal["polygon"] = F("polygon", '"box", "circle" or "polygon"')
     points: Annotated[
-        list[Annotated[list[Number], shaped(lambda v: isinstance(v, list) and len(v) == 2, "must be an [x, y] pair")]],
+        list[Annotated[list[Vertex], shaped(lambda v: isinstance(v, list) and len(v) == 2, "must be an [x, y] pair")]],
         shaped(lambda v: isinstance(v, list) and len(v) >= 3, "must be an array of at least 3 [x, y] vertices"),
-        Check(_polygon_problems, after=True),
-    ] = Field(description="Vertices [[x, y], ...] in the obstacle's frame, a convex outline")
-
-
-def _shape_of(v: Any) -> str | None:
-    return f"shape:{v.get('shape', 'box')}" if isinstance(v, Mapping) else None
-
-
-def _unknown(v: Mapping, keys: tuple[str, ...], here: str) -> list:
-    from sandbox.scenario.problems import suggest, table_homes
-
-    return [((k,), f"{suggest(str(k), keys, here, *table_homes(Scenario))} (got {show(x)})") for k, x in v.items() if k not in keys]
+        Check(_convex, after=True),
+    ] = F(..., "Vertices [[x, y], ...] in the obstacle's frame: a convex outline")
 
 
 def _obstacle_first(v):
     if not isinstance(v, Mapping):
         return "must be a table"
-    if not isinstance(v.get("shape", "box"), str) or v.get("shape", "box") not in _OBSTACLE_SHAPES:
-        return issues([*_unknown(v, _Obstacle._keys, "field.obstacles"), (("shape",), choice_message(v["shape"], tuple(_OBSTACLE_SHAPES)))])
+    shape = v.get("shape", "box")
+    if not isinstance(shape, str) or shape not in _SHAPES:
+        return issues([*_unknown(v, _Obstacle._keys, "field.obstacles"), (("shape",), choice_message(shape, tuple(_SHAPES)))])
     return None
 
 
 Obstacle = Annotated[
     Annotated[Box, Tag("shape:box")] | Annotated[Circle, Tag("shape:circle")] | Annotated[Polygon, Tag("shape:polygon")],
-    Discriminator(_shape_of),
+    Discriminator(lambda v: f"shape:{v.get('shape', 'box')}" if isinstance(v, Mapping) else None),
     Check(_obstacle_first),
 ]
 
 
 class FieldTable(Table):
-    size: Positive = Field(144, description="Side of the square field, centred on the origin")
-    walls: bool = Field(True, description="Perimeter walls")
-    obstacles: list[Obstacle] = Field([], description="Boxes, circles and convex polygons on the field")
+    size: Size(0.1, 1000.0) = F(144, "Side of the square field, centred on the origin")
+    walls: bool = F(True, "Perimeter walls")
+    obstacles: list[Obstacle] = F([], "Boxes, circles and convex polygons")
 
 
-def _preset(kind: str):
+def _preset(kind: str) -> Any:
     def test(name):
         from sandbox import presets  # imported late: it reads the preset files
 
@@ -223,74 +255,63 @@ def _preset(kind: str):
             return None
         close = difflib.get_close_matches(name, list(table), n=1, cutoff=0.5)
         hint = f'; did you mean "{close[0]}"?' if close else ""
-        return f"unknown {kind} preset{hint} (known: {', '.join(f'{n!r}'.replace(chr(39), chr(34)) for n in table)})"
+        return f"unknown {kind} preset{hint} (known: {', '.join(show(n) for n in table)})"
 
     return Annotated[str, Check(test, after=True)]
 
 
 class Motor(Table):
-    preset: _preset("motor") = Field(None, description="A motor from `sandbox list` [the robot preset's motor]")
-    name: str = Field(None, description='Name shown in reports ["custom" when numbers are given without a preset]')
-    free_speed_rpm: Positive = Field(None, description="Free speed at the wheel shaft, rpm")
-    stall_torque: Positive = Field(None, description="Stall torque at the wheel shaft, N m")
-    stall_current: Positive = Field(None, description="Stall current, A")
-    free_current: Annotated[float, Num(ge=0)] = Field(None, description="Free current, A (below stall_current)")
-    voltage: Positive = Field(None, description="Voltage the figures are quoted at, V")
+    preset: _preset("motor") = F(None, "A motor from `sandbox list` [the robot preset's]")  # type: ignore[valid-type]
+    name: str = F(None, 'Name in reports ["custom" when numbers are given without a preset]')
+    free_speed_rpm: Amount("rpm", 1.0, 10_000.0) = F(None, "Free speed at the wheel shaft")
+    stall_torque: Amount("N m", 0.001, 1000.0) = F(None, "Stall torque at the wheel shaft")
+    stall_current: Amount("A", 0.01, 1e4) = F(None, "Stall current")
+    free_current: Amount("A", None, 1e4, ge=0) = F(None, "Free current, below stall_current")
+    voltage: Amount("V", 1.0, 48.0) = F(None, "Voltage the figures are quoted at")
 
 
 class Camera(Table):
-    x: Number = Field(0, description="Mount x, robot frame")
-    y: Number = Field(0, description="Mount y, robot frame")
-    heading: Number = Field(0, description="Mount yaw, robot frame")
-    fov: Annotated[float, Num(gt=0, lt=180)] = Field(70, description="Horizontal field of view (below a half turn)")
-    range: Positive = Field(144, description="How far it sees")
+    x: Coord = F(0, "Mount x, robot frame")
+    y: Coord = F(0, "Mount y, robot frame")
+    heading: Angle = F(0, "Mount yaw, robot frame")
+    fov: Annotated[float, Num(gt=0, lt=math.pi, kind="angle", si_bounds=True)] = F(70, "Horizontal field of view, below a half turn")
+    range: Size() = F(144, "How far it sees")
 
 
 class Start(Table):
-    x: Number = Field(0, description="Start x, field frame")
-    y: Number = Field(0, description="Start y, field frame")
-    heading: Number = Field(0, description="Start heading, counter-clockwise from field +x")
+    x: Coord = F(0, "x, field frame")
+    y: Coord = F(0, "y, field frame")
+    heading: Angle = F(0, "Heading, counter-clockwise from field +x")
 
 
 class Robot(Table):
-    preset: _preset("robot") = Field(None, description="A robot from `sandbox list` [the strafer's numbers]")
-    name: str = Field(None, description="Name shown in reports [the preset's]")
-    mass: Positive = Field(None, description="Mass, kg")
-    length: Positive = Field(None, description="Chassis length along robot x [18 in]")
-    width: Positive = Field(None, description="Chassis width along robot y [18 in]")
-    wheel_radius: Positive = Field(None, description="Wheel radius r")
-    half_track: Positive = Field(None, description="l: half the distance between left and right wheels")
-    half_wheelbase: Positive = Field(None, description="b: half the distance between front and back wheels")
-    friction: Friction = Field(None, description="Tyre-floor friction coefficient mu")
-    zero_power: choice("brake", "float") = Field(None, description='What zero power does: "brake" or "float"')  # type: ignore[valid-type]
-    battery_voltage: Annotated[float, Num(gt=0, le=48)] = Field(None, description="Supply voltage, V [the motor's voltage]")
-    encoder_cpr: Annotated[float, Num(ge=0)] = Field(0, description="Encoder counts per wheel revolution; 0 reads angles exactly")
-    encoder_noise: Annotated[float, Num(ge=0)] = Field(0, description="Encoder reading noise (standard deviation, an angle), drawn from seed")
-    motor: Motor = Field(Motor(), description="The drive motors")
-    camera: Camera = Field(None, description="A camera fixed to the robot [none]")
-    start: Start = Field(Start(), description="Start pose")
+    preset: _preset("robot") = F(None, "A robot from `sandbox list` [the strafer's numbers]")  # type: ignore[valid-type]
+    name: str = F(None, "Name in reports [the preset's]")
+    mass: Amount("kg", 0.1, 1e6) = F(None, "Mass [13 kg]")
+    length: Size(0.01) = F(None, "Chassis length along robot x [18 in]")
+    width: Size(0.01) = F(None, "Chassis width along robot y [18 in]")
+    wheel_radius: Size(0.001, 100.0) = F(None, "Wheel radius r [48 mm]")
+    half_track: Size(0.001) = F(None, "l: half the distance between left and right wheels [168 mm]")
+    half_wheelbase: Size(0.001) = F(None, "b: half the distance between front and back wheels [168 mm]")
+    friction: Amount("", le=10, gt=0) = F(None, "Tyre-floor friction coefficient mu [0.9]")
+    zero_power: choice("brake", "float") = F(None, 'What zero power does ["brake"]')  # type: ignore[valid-type]
+    battery_voltage: Amount("V", le=48, gt=0) = F(None, "Supply voltage [the motor's]")
+    encoder_cpr: Amount("counts", None, 1e6, ge=0) = F(0, "Encoder counts per wheel revolution (0: exact angles)")
+    encoder_noise: Annotated[float, Num(ge=0, kind="angle", sane=(None, 2 * math.pi))] = F(0, "Encoder reading noise, standard deviation (from seed)")  # noqa: E501
+    motor: Motor = F(Motor(), "The drive motors")
+    camera: Camera = F(None, "A camera fixed to the robot [none]")
+    start: Start = F(Start(), "Start pose")
 
 
 class Point(Table):
-    name: plain_name("must be a plain name (letters, digits, _), used in CSV columns", empty=False) = Field(description="Name, for <name>_robot_x/_y")  # type: ignore[valid-type]  # noqa: E501
-    x: Number = Field(description="x, field frame")
-    y: Number = Field(description="y, field frame")
+    name: plain_name("must be a plain name (letters, digits, _), used in CSV columns", empty=False) = F(..., "Name, for <name>_robot_x/_y")  # type: ignore[valid-type]  # noqa: E501
+    x: Coord = F(..., "x, field frame")
+    y: Coord = F(..., "y, field frame")
 
 
 # ----------------------------------------------------------------------------- commands
 
 ACTIONS = ("power", "drive", "goto", "wait")
-
-
-def _both(action: str, mods: tuple[str, ...]):
-    """A command's modifiers may sit beside the action or in its inline table, not both."""
-
-    def test(v):
-        inner = v.get(action) if isinstance(v, Mapping) else None
-        twice = [m for m in mods if isinstance(inner, Mapping) and m in inner and m in v]
-        return issue("given twice: here and as {ref}; keep one", at=(action, twice[0]), refer=(2, (twice[0],))) if twice else None
-
-    return Check(test)
 
 
 class _Command(Table):
@@ -312,65 +333,64 @@ class _Command(Table):
 
 class Tolerance(Table):
     _inline = True
-    position: Positive = Field(None, description="Position tolerance [goto 0.5 in, expect 1 in]")
-    heading: Positive = Field(None, description="Heading tolerance [2 deg]")
+    position: Size(None, None) = F(None, "Position tolerance [goto 0.5 in, expect 1 in]")
+    heading: Annotated[float, Num(gt=0, kind="angle")] = F(None, "Heading tolerance [2 deg]")
 
 
-def _tolerance(strict_table: bool):
+def _tolerance(strict_table: bool) -> Check:
     """A bare number is the position tolerance, the one people mean most often."""
 
     def bare(v):
         return not isinstance(v, Mapping) and not (strict_table and (isinstance(v, bool) or not isinstance(v, (int, float))))
 
     return Check(lambda v: bare(v) and number_problem(v, gt=0), then=lambda v: {"position": v} if bare(v) else v,
-                 schema={"anyOf": [{"type": "number", "exclusiveMinimum": 0}, {"type": "object"}]})
+                 schema=lambda table: {"anyOf": [{"type": "number", "exclusiveMinimum": 0}, table]})  # fmt: skip
+
+
+def _inline(message: str) -> Check:
+    return shaped(lambda v: isinstance(v, Mapping), message)
 
 
 class PowerCommand(_Command):
-    power: Annotated[list[Unit], shaped(lambda v: isinstance(v, list) and len(v) == 4, "must be an array of 4 powers [lf, lb, rb, rf]")] = Field(description="Motor powers [lf, lb, rb, rf], each in [-1, 1]")  # noqa: E501
-    duration: Seconds = Field(description="How long, s")
+    power: Annotated[list[Power], shaped(lambda v: isinstance(v, list) and len(v) == 4, "must be an array of 4 powers [lf, lb, rb, rf]")] = F(..., "Motor powers [lf, lb, rb, rf], each in [-1, 1]")  # noqa: E501
+    duration: Seconds = F(..., "How long")
     _mods = ("duration",)
 
 
 class DriveAction(Table):
     _inline = True
-    forward: Unit = Field(0, description="Forward power, in [-1, 1]")
-    strafe: Unit = Field(0, description="Leftward power, in [-1, 1]")
-    turn: Unit = Field(0, description="Counter-clockwise turning power, in [-1, 1]")
-    duration: Seconds = Field(None, description="How long, s (or beside drive)")
-    frame: choice("robot", "field") = Field(None, description='"robot" or "field" (or beside drive)')  # type: ignore[valid-type]
+    forward: Power = F(0, "Forward, in [-1, 1]")
+    strafe: Power = F(0, "Leftward, in [-1, 1]")
+    turn: Power = F(0, "Counter-clockwise, in [-1, 1]")
+    duration: Seconds = F(None, "How long (or beside drive)")
+    frame: choice("robot", "field") = F(None, '"robot" or "field" (or beside drive)')  # type: ignore[valid-type]
 
 
 class DriveCommand(_Command):
-    drive: Annotated[DriveAction, shaped(_is_table, "must be an inline table { forward, strafe, turn }")] = Field(description="Gamepad-style drive")  # noqa: E501
-    duration: Seconds = Field(None, description="How long, s")
-    frame: choice("robot", "field") = Field(None, description='"robot" (forward is the robot\'s) or "field" (forward is field +x) ["robot"]')  # type: ignore[valid-type]  # noqa: E501
+    drive: Annotated[DriveAction, _inline("must be an inline table { forward, strafe, turn }")] = F(..., "Gamepad-style drive, mixed and desaturated")  # noqa: E501
+    duration: Seconds = F(None, "How long")
+    frame: choice("robot", "field") = F(None, '"robot" (forward is the robot\'s) or "field" (forward is field +x) ["robot"]')  # type: ignore[valid-type]  # noqa: E501
     _mods = ("duration", "frame")
 
 
 class GotoAction(Table):
     _inline = True
-    x: Number = Field(description="Target x, field frame")
-    y: Number = Field(description="Target y, field frame")
-    heading: Number = Field(description="Target heading")
-    timeout: Seconds = Field(None, description="Give up after, s (or beside goto)")
-    tolerance: Annotated[Tolerance, _tolerance(False)] = Field(None, description="Done within (or beside goto)")
+    x: Coord = F(..., "Target x, field frame")
+    y: Coord = F(..., "Target y, field frame")
+    heading: Angle = F(..., "Target heading")
+    timeout: Seconds = F(None, "Give up after (or beside goto)")
+    tolerance: Annotated[Tolerance, _tolerance(False)] = F(None, "Done within (or beside goto)")
 
 
 class GotoCommand(_Command):
-    goto: Annotated[GotoAction, shaped(_is_table, "must be an inline table { x, y, heading }")] = Field(description="Drive to a field pose with feedback")  # noqa: E501
-    timeout: Seconds = Field(None, description="Give up after, s [5]")
-    tolerance: Annotated[Tolerance, _tolerance(False)] = Field(None, description="Done within: { position, heading } or a number (position) [0.5 in, 2 deg]")  # noqa: E501
+    goto: Annotated[GotoAction, _inline("must be an inline table { x, y, heading }")] = F(..., "Drive to a field pose with feedback")
+    timeout: Seconds = F(None, "Give up after [5 s]")
+    tolerance: Annotated[Tolerance, _tolerance(False)] = F(None, "Done within: { position, heading }, or a number (position) [0.5 in, 2 deg]")  # noqa: E501
     _mods = ("timeout", "tolerance")
 
 
 class WaitCommand(_Command):
-    wait: Seconds = Field(description="Zero power for this many seconds")
-
-
-def _action_of(v: Any) -> str | None:
-    found = [a for a in ACTIONS if isinstance(v, Mapping) and a in v]
-    return f"action:{found[0]}" if len(found) == 1 else None
+    wait: Seconds = F(..., "Zero power for this many seconds")
 
 
 def _missing_duration(v):
@@ -384,10 +404,17 @@ def _one_action(v):
     if not isinstance(v, Mapping):
         return "must be a table"
     found = [a for a in ACTIONS if a in v]
-    if len(found) == 1:
-        action = found[0]
-        return {"drive": _both("drive", ("duration", "frame")), "goto": _both("goto", ("timeout", "tolerance"))}.get(action, Check(lambda _: None)).test(v)  # noqa: E501
-    return issues([*_unknown(v, _Command._keys, "commands"), ((), f"needs exactly one of power, drive, goto, wait (got {', '.join(found) or 'none'})")])
+    if len(found) != 1:
+        return issues([*_unknown(v, _Command._keys, "commands"), ((), f"needs exactly one of power, drive, goto, wait (got {', '.join(found) or 'none'})")])  # noqa: E501
+    # A command's modifiers may sit beside the action or in its inline table, not both.
+    inner, mods = v[found[0]], {"drive": ("duration", "frame"), "goto": ("timeout", "tolerance")}.get(found[0], ())
+    twice = [m for m in mods if isinstance(inner, Mapping) and m in inner and m in v]
+    return issue("given twice: here and as {ref}; keep one", at=(found[0], twice[0]), refer=(2, (twice[0],))) if twice else None
+
+
+def _action_of(v: Any) -> str | None:
+    found = [a for a in ACTIONS if isinstance(v, Mapping) and a in v]
+    return f"action:{found[0]}" if len(found) == 1 else None
 
 
 Command = Annotated[
@@ -400,12 +427,6 @@ Command = Annotated[
 
 
 # ----------------------------------------------------------------------------- render, expect
-
-
-def _width(v):
-    if v < 160 or v % 2:
-        return "must be an even number of pixels >= 160"
-    return "must be at most 7680 pixels" if v > 7680 else None
 
 
 def layer_problems(names) -> list[tuple[int, str]]:
@@ -442,58 +463,27 @@ def _snapshots(v):
     return None
 
 
+def _width(v):
+    if v < 160 or v % 2:
+        return "must be an even number of pixels >= 160"
+    return "must be at most 7680 pixels" if v > 7680 else None
+
+
+TIME_OR_END = {"anyOf": [{"type": "number", "minimum": 0}, {"const": "end"}]}
+
+
 class Render(Table):
-    width: Annotated[int, Num(integer=True), Check(_width, after=True, schema={"minimum": 160, "maximum": 7680, "multipleOf": 2})] = Field(1280, description="Image width, px (even, 160 to 7680); the field is a square 9/16 of it tall")  # noqa: E501
-    fps: Annotated[float, Num(gt=0, le=240)] = Field(30, description="Video frames per second")
-    gif: bool = Field(False, description="Also write video.gif")
-    layers: Annotated[Any, Check(_layers, schema={"anyOf": [{"type": "array", "items": {"enum": list(LAYERS)}}, {"type": "string"}]})] = Field(None, description=f"Layers to draw, from {', '.join(LAYERS)} [all]")  # noqa: E501
-    snapshots: Annotated[Any, Check(_snapshots, schema={"type": "array", "items": {"anyOf": [{"type": "number", "minimum": 0}, {"const": "end"}]}})] = Field(None, description='PNG snapshots: times in seconds and/or "end" [["end"]]')  # noqa: E501
+    # H.264 in yuv420p halves the colour planes, so the MP4 needs even sides; an odd width
+    # would be padded there and not in the PNGs.
+    width: Annotated[int, Num(integer=True), Check(_width, after=True, schema={"minimum": 160, "maximum": 7680, "multipleOf": 2})] = F(1280, "Image width in pixels, even; the field is a square 9/16 of it tall")  # noqa: E501
+    fps: Amount("fps", 1.0, None, gt=0, le=240) = F(30, "Video frames per second")
+    gif: bool = F(False, "Also write video.gif")
+    layers: Annotated[Any, Check(_layers, schema={"anyOf": [{"type": "array", "items": {"enum": list(LAYERS)}}, {"type": "string"}]})] = F(None, f"Layers to draw, from {', '.join(LAYERS)} [all]")  # noqa: E501
+    snapshots: Annotated[Any, Check(_snapshots, schema={"anyOf": [{"type": "array", "items": TIME_OR_END}, {"const": "end"}]})] = F(None, 'PNG snapshots: times in seconds and/or "end" [["end"]]')  # noqa: E501
 
 
 POSE_KEYS = ("x", "y", "heading", "vx", "vy", "omega")
 ODOMETRY_KEYS = ("odo_x", "odo_y", "odo_heading")
-
-
-def _at(v):
-    if isinstance(v, str):
-        return None if v == "end" else 'must be "end" or a time in seconds'
-    return number_problem(v, ge=0)
-
-
-class Expect(Table):
-    model_config = ConfigDict(extra="allow")
-    __pydantic_extra__: dict[str, Number] = Field(init=False)
-    at: Annotated[Any, Check(_at, schema={"anyOf": [{"type": "number", "minimum": 0}, {"const": "end"}]})] = Field("end", description='When: "end" or a time in seconds')  # noqa: E501
-    tolerance: Annotated[Tolerance, _tolerance(True)] = Field(None, description="{ position [1 in], heading [2 deg] } or a number (position); speeds use it per second")  # noqa: E501
-    x: Number = Field(None, description="Robot x, field frame")
-    y: Number = Field(None, description="Robot y, field frame")
-    heading: Number = Field(None, description="Robot heading")
-    vx: Number = Field(None, description="Robot forward speed, per second")
-    vy: Number = Field(None, description="Robot leftward speed, per second")
-    omega: Number = Field(None, description="Robot turn rate, angle per second")
-    odo_x: Number = Field(None, description="Wheel odometry's x estimate")
-    odo_y: Number = Field(None, description="Wheel odometry's y estimate")
-    odo_heading: Number = Field(None, description="Wheel odometry's heading estimate")
-
-    @model_validator(mode="wrap")
-    @classmethod
-    def _known_keys(cls, data: Any, handler, info):
-        """Which quantities exist depends on the file's points and obstacles (the context)."""
-        keys = (info.context or {}).get("expect_keys", expectation_keys())
-        if not isinstance(data, Mapping):
-            return handler(data)
-        unknown = [k for k in data if k not in cls.model_fields and k not in keys]
-        found = _unknown({k: data[k] for k in unknown}, ("at", "tolerance", *keys), "expect")
-        if not any(k in keys for k in data):
-            found.append(((LAST,), "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
-                          "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading"))  # fmt: skip
-        try:
-            out = handler({k: v for k, v in data.items() if k not in unknown})
-        except ValidationError as err:
-            raise issues(found, also=err) from None
-        if found:
-            raise issues(found)
-        return out
 
 
 def expectation_keys(points=(), obstacles=()) -> tuple[str, ...]:
@@ -524,22 +514,66 @@ def quantity_kind(key: str) -> str:
     return "angle" if key == "heading" or key.endswith("_heading") else "length"
 
 
+def _at(v):
+    if isinstance(v, str):
+        return None if v == "end" else 'must be "end" or a time in seconds'
+    return number_problem(v, ge=0)
+
+
+class Expect(Table):
+    model_config = ConfigDict(extra="allow", json_schema_extra={
+        "patternProperties": {r"^[A-Za-z_][A-Za-z0-9_]*_(x|y|heading|robot_x|robot_y)$": {"type": "number"}},
+        "additionalProperties": False})  # fmt: skip
+    __pydantic_extra__: dict[str, Number] = Field(init=False)
+    at: Annotated[Any, Check(_at, schema=TIME_OR_END)] = F("end", 'When: "end" or a time in seconds')
+    tolerance: Annotated[Tolerance, _tolerance(True)] = F(None, "{ position [1 in], heading [2 deg] } or a number (position); speeds use it per second")  # noqa: E501
+    x: Coord = F(None, "Robot x, field frame")
+    y: Coord = F(None, "Robot y, field frame")
+    heading: Angle = F(None, "Robot heading")
+    vx: Number = F(None, "Robot forward speed (length per second)")
+    vy: Number = F(None, "Robot leftward speed (length per second)")
+    omega: Number = F(None, "Robot turn rate (angle per second)")
+    odo_x: Coord = F(None, "Wheel odometry's x estimate")
+    odo_y: Coord = F(None, "Wheel odometry's y estimate")
+    odo_heading: Angle = F(None, "Wheel odometry's heading estimate")
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _known_keys(cls, data: Any, handler, info):
+        """Which quantities exist depends on the file's points and obstacles (the context)."""
+        keys = (info.context or {}).get("expect_keys", expectation_keys())
+        if not isinstance(data, Mapping):
+            return handler(data)
+        unknown = [k for k in data if k not in cls.model_fields and k not in keys]
+        found = _unknown({k: data[k] for k in unknown}, ("at", "tolerance", *keys), "expect")
+        if not any(k in keys for k in data):
+            found.append(((LAST,), "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
+                          "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading"))  # fmt: skip
+        try:
+            out = handler({k: v for k, v in data.items() if k not in unknown})
+        except ValidationError as err:
+            raise issues(found, also=err) from None
+        if found:
+            raise issues(found)
+        return out
+
+
 def _name(v):
-    return 'must not be empty (got "")' if not v.strip() else None
+    return issue('must not be empty (got "")') if not v.strip() else None
 
 
 class Scenario(Table):
     """One scenario file."""
 
-    name: Annotated[str, Check(lambda v: _name(v) and issue(_name(v)), after=True)] = Field(None, description="Name of the run [the file's stem]")  # noqa: E501
-    description: str = Field("", description="What the run shows")
-    seed: Annotated[int, Num(integer=True, ge=0)] = Field(0, description="Seed of every random draw (encoder noise)")
-    units: Units = Field(Units(), description="Units of the file's lengths and angles")
-    sim: Sim = Field(Sim(), description="Fixed step rates")
-    field: FieldTable = Field(FieldTable(), description="The field and its obstacles")
-    robot: Robot = Field(Robot(), description="The robot")
-    points: list[Point] = Field([], description="Field points followed in the robot (and camera) frame")
-    commands: list[Command] = Field([], description="The command timeline: each entry one of power, drive, goto, wait")
-    duration: Seconds = Field(None, description="Seconds to simulate [end of the timeline]")
-    render: Render = Field(Render(), description="What to draw and export")
-    expect: list[Expect] = Field([], description="What the run must show: at a time, any of the quantities, within tolerance")
+    name: Annotated[str, Check(_name, after=True)] = F(None, "Name of the run [the file's stem]")
+    description: str = F("", "What the run shows")
+    seed: Annotated[int, Num(integer=True, ge=0)] = F(0, "Seeds every random draw (encoder noise)")
+    units: UnitsTable = F(UnitsTable(), "Units of the file's lengths and angles")
+    sim: Sim = F(Sim(), "Fixed step rates")
+    field: FieldTable = F(FieldTable(), "The field and its obstacles")
+    robot: Robot = F(Robot(), "The robot")
+    points: list[Point] = F([], "Field points followed in the robot (and camera) frame every tick")
+    commands: list[Command] = F([], "The timeline: each entry exactly one of power, drive, goto, wait")
+    duration: Seconds = F(None, "Seconds to simulate [the end of the timeline]")
+    render: Render = F(Render(), "What to draw and export")
+    expect: list[Expect] = F([], "What the run must show: at a time, any of the quantities, within tolerance")
