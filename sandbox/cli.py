@@ -5,6 +5,7 @@
     sandbox validate PATH...
     sandbox plot RUN_DIR [--out FILE]
     sandbox list
+    sandbox schema [--write]
     sandbox play [SCENARIO] [--program FILE[:Class]] [--port N] [--no-browser]
     sandbox bench [...]
 
@@ -163,6 +164,15 @@ def build_parser() -> argparse.ArgumentParser:
     play.add_argument("--out", default="out", metavar="DIR", help="where saves go: DIR/NAME-live-<time>/ (default out)")
     play.add_argument("--video", action="store_true", help="also film each save (video.mp4)")
     play.set_defaults(func=_cmd_play, parser=play)
+
+    schema = sub.add_parser(
+        "schema",
+        help="print the scenario files' JSON Schema (editors use it), or --write it and the README key table",
+        description="Print the JSON Schema (Draft 4, as Taplo reads it) that the scenario models make. With --write, "
+        "rewrite assets/scenario.schema.json and the README's key table in a source checkout.",
+    )
+    schema.add_argument("--write", action="store_true", help="rewrite the schema file and the README key table")
+    schema.set_defaults(func=_cmd_schema, parser=schema)
 
     bench = sub.add_parser(
         "bench",
@@ -622,6 +632,19 @@ def _cmd_play(args: argparse.Namespace) -> int:
     from sandbox.play.command import play
 
     return play(args)
+
+
+def _cmd_schema(args: argparse.Namespace) -> int:
+    import json
+
+    from sandbox.scenario import schema
+
+    if args.write:
+        for path in schema.write():
+            print(f"wrote {path}")
+    else:
+        print(json.dumps(schema.json_schema(), indent=2, ensure_ascii=False))
+    return EXIT_OK
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
