@@ -16,6 +16,7 @@ import time
 from sandbox.play.browser import find_chromium, launch
 from sandbox.play.live import TELEOP, LiveRun
 from sandbox.play.server import PlayServer, ServerThread
+from sandbox.programs import GamepadState
 from sandbox.scenario import DEFAULT_SCENARIO, load_scenario, read_scenario_data
 
 
@@ -24,12 +25,20 @@ def _percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, max(0, round(q * (len(ordered) - 1))))]
 
 
-def play_benchmark(seconds: float = 6.0, scenario: str = DEFAULT_SCENARIO) -> dict[str, float]:
-    """Drive the page for `seconds` with key presses every 0.3 s; return the figures."""
+def play_benchmark(seconds: float = 6.0, scenario: str = DEFAULT_SCENARIO, *, driven_before: float = 0.0) -> dict[str, float]:
+    """Drive the page for `seconds` with key presses every 0.3 s; return the figures.
+
+    `driven_before` simulated seconds are driven first (circling the field, off the clock),
+    so the figures show whether a frame costs more as the run grows long.
+    """
     from playwright.sync_api import sync_playwright
 
     data, _, _ = read_scenario_data(scenario)
     run = LiveRun(load_scenario(scenario), {"bundled": TELEOP})
+    run.set_input(1, GamepadState(left_stick_y=-0.6, right_stick_x=0.35))
+    for _ in range(round(driven_before * run.sim.control_hz)):
+        run.step()
+    run.set_input(1, GamepadState())
     server = PlayServer(run, data, out_root="out")
     with ServerThread(server) as url, sync_playwright() as playwright:
         browser = launch(playwright)
@@ -62,7 +71,7 @@ def play_benchmark(seconds: float = 6.0, scenario: str = DEFAULT_SCENARIO) -> di
         "width": width, "height": height, "seconds": wall, "frames_per_second": frames / wall,
         "real_time": sim / wall, "latency_median_ms": statistics.median(latencies),
         "latency_p95_ms": _percentile(latencies, 0.95), "inputs": len(latencies),
-        "server_ms_per_frame": 1000 * spent / max(1, drawn),
+        "server_ms_per_frame": 1000 * spent / max(1, drawn), "driven_before": driven_before,
     }
 
 
@@ -74,13 +83,16 @@ def play_section(args) -> list[str]:
         import playwright  # noqa: F401
     except ImportError:
         return ["play: skipped, Playwright is not installed (pip install -e '.[test]')"]
-    r = play_benchmark()
-    return [
-        f"play: {r['width']}x{r['height']} frames to headless Chromium over loopback, {r['seconds']:.1f} s, "
-        f"{r['inputs']} key events",
-        f"  frames delivered      {r['frames_per_second']:6.1f} frames/s (target 30)",
-        f"  simulation            {r['real_time']:6.2f}x real time at 50 Hz control",
-        f"  key -> frame latency  median {r['latency_median_ms']:5.1f} ms, p95 {r['latency_p95_ms']:5.1f} ms "
-        "(targets 50 and 100)",
-        f"  server draw + JPEG    {r['server_ms_per_frame']:6.2f} ms a frame",
-    ]
+    lines = []
+    for before in (0.0, 300.0):
+        r = play_benchmark(driven_before=before)
+        lines += [
+            f"play: {r['width']}x{r['height']} frames to headless Chromium over loopback, {r['seconds']:.1f} s, "
+            f"{r['inputs']} key events, " + ("a fresh run" if not before else f"after {before / 60:g} min of driving"),
+            f"  frames delivered      {r['frames_per_second']:6.1f} frames/s (target 30)",
+            f"  simulation            {r['real_time']:6.2f}x real time at 50 Hz control",
+            f"  key -> frame latency  median {r['latency_median_ms']:5.1f} ms, p95 {r['latency_p95_ms']:5.1f} ms "
+            "(targets 50 and 100)",
+            f"  server draw + JPEG    {r['server_ms_per_frame']:6.2f} ms a frame",
+        ]
+    return lines

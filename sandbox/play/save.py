@@ -12,17 +12,19 @@ picks the folder.
 
 from __future__ import annotations
 
-import datetime
 import dataclasses
+import datetime
 import os
 import re
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import tomlkit
 
 from sandbox.atomic import atomic_dir, write_text_atomic
+from sandbox.config import ScenarioConfig
 from sandbox.expect import evaluate_expectations, final_state, write_summary
 from sandbox.play.live import LiveRun
 from sandbox.trajectory import Trajectory
@@ -38,14 +40,28 @@ def _safe_name(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "scenario"
 
 
-def saved_scenario(run: LiveRun, source_data: Mapping[str, Any], folder: Path,
-                   trajectory: Trajectory) -> dict[str, Any]:
-    """The scenario document (a dict for TOML) that replays `run` up to its last row.
+@dataclass(frozen=True, slots=True)
+class Drive:
+    """What a save writes, taken from the live run at one moment (the run goes on)."""
+
+    scenario: ScenarioConfig
+    program: Mapping[str, Any]
+    gamepad: tuple[Mapping[str, Any], ...]
+    trajectory: Trajectory
+
+    @classmethod
+    def of(cls, run: LiveRun) -> Drive:
+        return cls(run.scenario, dict(run.program), tuple(run.recorder.toml_entries(run.sim.control_hz)),
+                   run.sim.trajectory())
+
+
+def saved_scenario(drive: Drive, source_data: Mapping[str, Any], folder: Path) -> dict[str, Any]:
+    """The scenario document (a dict for TOML) that replays `drive`.
 
     `source_data` is the scenario file as read; `folder` is where the file will live
     (a program `file` is written relative to it).
     """
-    config = run.scenario
+    config, trajectory = drive.scenario, drive.trajectory
     data = {key: value for key, value in source_data.items() if key not in _DROPPED_KEYS}
     data["name"] = f"{config.name}-live"
     data["description"] = (f"A live drive of {config.name!r} saved by `sandbox play`: "
@@ -56,13 +72,12 @@ def saved_scenario(run: LiveRun, source_data: Mapping[str, Any], folder: Path,
     if "snapshots" in render:
         render["snapshots"] = [s for s in render["snapshots"] if s == "end" or float(s) <= end] or ["end"]
         data["render"] = render
-    program = dict(run.program)
+    program = dict(drive.program)
     if "file" in program:
         program["file"] = Path(os.path.relpath(Path(program["file"]).resolve(), folder.resolve())).as_posix()
     data["program"] = program
-    entries = run.recorder.toml_entries(run.sim.control_hz)
-    if entries:
-        data["gamepad"] = entries
+    if drive.gamepad:
+        data["gamepad"] = [dict(entry) for entry in drive.gamepad]
     final = final_state(trajectory)
     data["expect"] = [{"at": "end", "x": final["x"], "y": final["y"], "heading": final["heading"],
                        "tolerance": dict(EXPECT_TOLERANCE)}]
@@ -76,25 +91,28 @@ def _header(config_name: str, saved_at: str) -> str:
             "# holds from control tick round(at * control_hz) on, fields not named keep their values.\n\n")
 
 
-def save_live_run(run: LiveRun, source_data: Mapping[str, Any], out_root: str | os.PathLike[str], *,
+def save_live_run(drive: Drive, source_data: Mapping[str, Any], out_root: str | os.PathLike[str], *,
                   video: bool = False, now: datetime.datetime | None = None) -> Path:
-    """Write the save folder under `out_root`; return its path."""
+    """Write the save folder of `drive` under `out_root`; return its path.
+
+    Only files are touched here (no live state), so the server runs this in a worker
+    thread while the run goes on.
+    """
     from sandbox.scenario import load_scenario_text
 
     now = now or datetime.datetime.now()
     stamp = now.strftime("%Y%m%d-%H%M%S")
     out_root = Path(out_root)
-    out_root.mkdir(parents=True, exist_ok=True)
-    name = _safe_name(run.scenario.name)
+    name = _safe_name(drive.scenario.name)
     final = out_root / f"{name}-live-{stamp}"
     for n in range(2, 100):
         if not final.exists():
             break
         final = out_root / f"{name}-live-{stamp}-{n}"
     with atomic_dir(final) as tmp:
-        trajectory = run.sim.trajectory()
-        data = saved_scenario(run, source_data, final, trajectory)
-        text = _header(run.scenario.name, now.isoformat(timespec="seconds")) + tomlkit.dumps(data)
+        trajectory = drive.trajectory
+        data = saved_scenario(drive, source_data, final)
+        text = _header(drive.scenario.name, now.isoformat(timespec="seconds")) + tomlkit.dumps(data)
         scenario_file = tmp / f"{name}-live.toml"
         write_text_atomic(scenario_file, text)
         # The file must load as it stands; its config (name, expectations) goes into the outputs.

@@ -44,7 +44,7 @@ from sandbox.config import LAYERS
 from sandbox.play.frames import LiveFrames
 from sandbox.play.live import LiveRun
 from sandbox.play.pacing import SPEEDS, RealTimeClock, check_speed
-from sandbox.play.save import save_live_run
+from sandbox.play.save import Drive, save_live_run
 from sandbox.play.timeline import PADS
 from sandbox.programs import GamepadState
 
@@ -83,6 +83,7 @@ class Client:
         self.unacked: deque[int] = deque()
         self.wake = asyncio.Event()
         self.bad = 0
+        self.noticed = -math.inf
 
     @property
     def ready(self) -> bool:
@@ -169,6 +170,7 @@ class PlayServer:
         self._numbers = 0
         self._runner: web.AppRunner | None = None
         self._task: asyncio.Task | None = None
+        self._saving: asyncio.Future | None = None
 
     # ------------------------------------------------------------------ lifecycle
     def app(self) -> web.Application:
@@ -353,7 +355,10 @@ class PlayServer:
                 self._poke()
                 return
             if client is not self.controller:
-                await self._send(client, {"type": "notice", "text": "This tab only watches: another tab drives."})
+                now = time.monotonic()
+                if now - client.noticed >= 1.0:  # one reminder a second, however much it sends
+                    client.noticed = now
+                    await self._send(client, {"type": "notice", "text": "This tab only watches: another tab drives."})
                 return
             reply = self._command(kind, message)
             if reply is not None:
@@ -396,23 +401,31 @@ class PlayServer:
         elif kind == "centric":
             run.press_back()
         elif kind == "save":
-            return self._save()
+            if self._saving is None or self._saving.done():
+                self._saving = asyncio.ensure_future(self._save(Drive.of(run)))
+            return None
         else:
             raise BadMessage(f"type: unknown message type {kind[:40]!r}")
         self._dirty = True
         self._poke()
         return None
 
-    def _save(self) -> dict[str, Any]:
+    async def _save(self, drive: Drive) -> None:
+        """Write a save in a worker thread (a video takes a while) and tell the controller."""
+        loop = asyncio.get_running_loop()
         try:
-            folder = save_live_run(self.run, self.source_data, self.out_root, video=self.video)
+            folder = await loop.run_in_executor(
+                None, lambda: save_live_run(drive, self.source_data, self.out_root, video=self.video))
         except OSError as err:
             log.error("could not save: %s", err)
-            return {"type": "error", "text": f"Could not save: {err.strerror or err} ({err.filename})"}
-        scenario = next(folder.glob("*.toml"))
-        log.info("saved %s (replay: sandbox run %s)", folder, scenario)
-        return {"type": "saved", "folder": str(folder), "scenario": str(scenario),
-                "files": sorted(p.name for p in folder.iterdir()), "t": self.run.time}
+            reply = {"type": "error", "text": f"Could not save: {err.strerror or err} ({err.filename})"}
+        else:
+            scenario = next(folder.glob("*.toml"))
+            log.info("saved %s (replay: sandbox run %s)", folder, scenario)
+            reply = {"type": "saved", "folder": str(folder), "scenario": str(scenario),
+                     "files": sorted(p.name for p in folder.iterdir()), "t": float(drive.trajectory.t[-1])}
+        if self.controller is not None:
+            await self._send(self.controller, reply)
 
     # ------------------------------------------------------------------ the run loop
     def _poke(self) -> None:

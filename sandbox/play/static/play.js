@@ -209,16 +209,21 @@
   function clean(v) { return Math.abs(v) < DEADZONE ? 0 : Math.round(Math.max(-1, Math.min(1, v)) * 100) / 100; }
   function fromGamepad(g) {
     const pad = {};
+    const axes = g.axes || [];
     ["left_stick_x", "left_stick_y", "right_stick_x", "right_stick_y"].forEach((k, i) => {
-      if (i < g.axes.length) pad[k] = clean(g.axes[i]);
+      if (i < axes.length && Number.isFinite(axes[i])) pad[k] = clean(axes[i]);
     });
-    g.buttons.forEach((b, i) => {
+    // A button is a GamepadButton ({pressed, value}); some stand-ins give plain numbers.
+    const value = (b) => (typeof b === "number" ? b : b && typeof b.value === "number" ? b.value : 0);
+    const pressed = (b) => (typeof b === "number" ? b > 0.5 : !!(b && (b.pressed || b.value > 0.5)));
+    const buttons = g.buttons || [];
+    buttons.forEach((b, i) => {
       const name = PAD_BUTTONS[i];
-      if (name && b.pressed) pad[name] = true;
+      if (name && pressed(b)) pad[name] = true;
     });
-    if (g.buttons.length > 7) {
-      pad.left_trigger = Math.round(g.buttons[6].value * 100) / 100;
-      pad.right_trigger = Math.round(g.buttons[7].value * 100) / 100;
+    if (buttons.length > 7) {
+      pad.left_trigger = Math.round(Math.max(0, Math.min(1, value(buttons[6]))) * 100) / 100;
+      pad.right_trigger = Math.round(Math.max(0, Math.min(1, value(buttons[7]))) * 100) / 100;
     }
     return pad;
   }
@@ -237,12 +242,12 @@
   }
   function gamepads() {
     const list = navigator.getGamepads ? [...navigator.getGamepads()].filter((g) => g && g.connected !== false) : [];
-    return list.filter((g) => g.mapping === "standard" || g.axes.length >= 4);
+    return list.filter((g) => g.mapping === "standard" || (g.axes && g.axes.length >= 2));
   }
   function sendPads(when) {
     if (role !== "controller") return;
     const pads = gamepads();
-    $("padsource").textContent = pads.length ? `keyboard + ${pads[0].id.slice(0, 32)}` : "keyboard";
+    $("padsource").textContent = pads.length ? `keyboard + ${String(pads[0].id || "gamepad").slice(0, 40)}` : "keyboard";
     const states = [merge(keyboardPad(), pads[0] ? fromGamepad(pads[0]) : {}), pads[1] ? fromGamepad(pads[1]) : {}];
     states.forEach((state, i) => {
       const body = JSON.stringify(compact(state));
@@ -275,6 +280,11 @@
   window.addEventListener("blur", releaseAll);
   document.addEventListener("visibilitychange", () => { if (document.hidden) releaseAll(); });
   window.addEventListener("gamepadconnected", (e) => banner(`Gamepad connected: ${e.gamepad.id}`));
+
+  // A clicked control gives the keyboard back: Space must not also press a focused button.
+  document.addEventListener("click", (e) => {
+    if (e.target.closest && e.target.closest("button, input")) setTimeout(() => e.target.blur(), 0);
+  });
 
   connect();
   requestAnimationFrame(poll);
