@@ -511,7 +511,7 @@ class ServerThread:
 
     def __enter__(self) -> str:
         self._thread.start()
-        return asyncio.run_coroutine_threadsafe(self.server.start(self._host, self._port), self._loop).result(10)
+        return asyncio.run_coroutine_threadsafe(self.server.start(self._host, self._port), self._loop).result(60)
 
     def call(self, fn, *args):
         """Run `fn(*args)` on the server's loop and return its result (to look at the run safely)."""

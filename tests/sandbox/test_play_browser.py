@@ -49,8 +49,17 @@ def open_page(browser, url, init_script=None):
     if init_script:
         page.add_init_script(init_script)
     page.goto(url)
-    page.wait_for_function("window.sandboxPlay && window.sandboxPlay.frames >= 3", timeout=15000)
+    page.wait_for_function("window.sandboxPlay && window.sandboxPlay.frames >= 3", timeout=60000)
     return page
+
+
+def hold_for(thread, seconds):
+    """Wait until the run has gone `seconds` of simulated time further (a loaded machine
+    runs below real time, and says so; the test is about what the robot does meanwhile)."""
+    start = thread.call(lambda: thread.server.run.time)
+    deadline = time.monotonic() + 20 * seconds + 5
+    while thread.call(lambda: thread.server.run.time) < start + seconds and time.monotonic() < deadline:
+        time.sleep(0.01)
 
 
 def robot_frame_motion(thread, action):
@@ -77,13 +86,14 @@ def test_frames_arrive_and_holding_w_for_a_second_drives_forward_in_the_robot_fr
 
     def hold_w():
         page.keyboard.down("w")
-        time.sleep(1.0)
+        hold_for(thread, 1.0)
         page.keyboard.up("w")
-        time.sleep(0.3)
+        hold_for(thread, 0.3)
 
     forward, left, turned = robot_frame_motion(thread, hold_w)
-    # A second at full stick: it accelerates to about 60 in/s within a few tenths of a second.
-    assert 25 < forward < 80
+    # A second at full stick: it accelerates to about 60 in/s within a few tenths of a
+    # second, and coasts a little after.
+    assert 35 < forward < 75
     assert abs(left) < 0.5 and abs(turned) < 0.5
     assert page.locator("#telemetry").inner_text().count("robot-centric") == 1
     page.close()
@@ -102,18 +112,18 @@ def test_a_gamepad_through_the_gamepad_api_strafes_and_turns_the_robot(browser, 
 
     def strafe_right():
         page.evaluate("window.__pad.axes = [1, 0, 0, 0]")
-        time.sleep(0.8)
+        hold_for(thread, 0.8)
         page.evaluate("window.__pad.axes = [0, 0, 0, 0]")
-        time.sleep(0.3)
+        hold_for(thread, 0.3)
 
     forward, left, turned = robot_frame_motion(thread, strafe_right)
     assert left < -15 and abs(forward) < 1.0 and abs(turned) < 2.0
 
     def turn_right():
         page.evaluate("window.__pad.axes = [0, 0, 0.5, 0]")
-        time.sleep(0.6)
+        hold_for(thread, 0.6)
         page.evaluate("window.__pad.axes = [0, 0, 0, 0]")
-        time.sleep(0.3)
+        hold_for(thread, 0.3)
 
     _, _, turned = robot_frame_motion(thread, turn_right)
     assert turned < -20  # right stick to the right turns clockwise
