@@ -534,11 +534,11 @@ def _cmd_check(args: argparse.Namespace) -> int:
     _load_all(files)  # every file validates before anything runs
     checked = _run_all(files, args.jobs)
 
-    rows = [(c.name, r) for c in checked for r in c.results]
+    rows = [(_printable(c.name), r) for c in checked for r in c.results]
     if rows:
         print(format_table(rows))
     others = [
-        {"scenario": c.name, "status": _status(c)} for c in checked if c.error or c.invalid or not c.results
+        {"scenario": _printable(c.name), "status": _printable(_status(c))} for c in checked if c.error or c.invalid or not c.results
     ]
     if others:
         print(format_rows(others, ("scenario", "status")))
@@ -557,7 +557,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
             chosen = [r for r in c.results if args.update_all or not r.passed]
             n = update_expectations(c.path, chosen) if chosen else 0
             if n:
-                print(f"updated {c.path}: {_count(n, 'expected value')}")
+                print(f"updated {_printable(str(c.path))}: {_count(n, 'expected value')}")
             n_updated += n
         scope = "--update-all: every measured value" if args.update_all else "--update: failed expectations only"
         print(f"updated {_count(n_updated, 'expected value')} in total ({scope})")
@@ -593,7 +593,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             problems.append(_simulation_problem(config.source, err))
             continue
         print(
-            f"ok  {path}: {config.name}, {_count(len(config.commands), 'command')}, up to {_fmt(config.end_time)} s, "
+            f"ok  {_printable(str(path))}: {_printable(config.name)}, {_count(len(config.commands), 'command')}, up to {_fmt(config.end_time)} s, "
             f"{_count(sum(len(e.targets) for e in config.expect), 'expectation')}"
         )
     if problems:

@@ -69,3 +69,12 @@ def test_control_characters_in_a_name_are_escaped_when_printed(tmp_path, capsys)
     assert "\x1b" not in printed
     assert printed.startswith("demo\\x1b[31m\\nfake: final pose at t = 1 s")
     assert f"wrote {tmp_path}/o\\x1b[2J/trajectory.csv\n" in printed
+
+
+def test_validate_and_check_escape_control_characters_too(tmp_path, capsys):
+    path = tmp_path / "ctrl\x07.toml"
+    path.write_text('name = "a\\u001b[31mb"\n[[commands]]\nwait = 0.1\n', encoding="utf-8")
+    assert main(["validate", str(path)]) == 0
+    assert capsys.readouterr().out == f"ok  {tmp_path}/ctrl\\x07.toml: a\\x1b[31mb, 1 command, up to 0.1 s, 0 expectations\n"
+    assert main(["check", str(path)]) == 0
+    assert capsys.readouterr().out.splitlines()[1].split() == ["a\\x1b[31mb", "ran;", "no", "[[expect]]", "blocks"]
