@@ -10,6 +10,12 @@ to the ini file). Each `.toml` under those paths that has `[[expect]]` blocks be
 one test item; a failure shows the expectation table in the scenario's units, and a
 file that does not validate shows its errors.
 
+A failing item keeps its run's `trajectory.csv`, `summary.json`, `final.png` and
+`plots.png` in a folder that the failure message names: ``--scenario-outputs DIR``
+(``DIR/<file stem>``), by default under pytest's temporary folder (``<basetemp>/scenario-
+outputs``, which pytest prunes after a few sessions). ``--scenario-video`` keeps
+`video.mp4` too.
+
 Folders named with ``--scenarios`` are added to what pytest collects. Ini folders are
 added only when pytest was not given explicit paths, so ``pytest tests/foo.py`` still
 runs just that file.
@@ -17,6 +23,7 @@ runs just that file.
 
 from __future__ import annotations
 
+import tempfile
 import tomllib
 from pathlib import Path
 
@@ -33,6 +40,16 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         default=[],
         metavar="PATH",
         help="collect the scenario files (.toml with [[expect]]) in PATH as tests; may repeat",
+    )
+    group.addoption(
+        "--scenario-outputs",
+        metavar="DIR",
+        default=None,
+        help="where a failing scenario keeps trajectory.csv, summary.json, final.png and plots.png "
+        "(DIR/<file stem>; default: under pytest's temporary folder)",
+    )
+    group.addoption(
+        "--scenario-video", action="store_true", default=False, help="a failing scenario keeps video.mp4 too"
     )
     parser.addini("sandbox_scenarios", type="paths", default=[], help="scenario files or folders to collect as tests")
 
@@ -97,7 +114,30 @@ class ScenarioItem(pytest.Item):
         failed = [r for r in results if not r.passed]
         if failed:
             table = format_table([(config.name, r) for r in results])
-            raise ScenarioFailed(f"{len(failed)} of {len(results)} expectations failed:\n{table}")
+            kept = self._keep(trajectory)
+            raise ScenarioFailed(f"{len(failed)} of {len(results)} expectations failed:\n{table}\n{kept}")
+
+    def _keep(self, trajectory) -> str:
+        """Write the failed run's outputs; the line that says where (or why not)."""
+        from sandbox.testing import keep_outputs
+
+        option = self.config.getoption("scenario_outputs")
+        if option:
+            root = Path(self.config.invocation_params.dir) / option
+        else:
+            # pytest's own per-session temporary folder (the tmp_path fixture's parent); an
+            # Item has no fixtures, so it is reached through the config as pytest does.
+            factory = getattr(self.config, "_tmp_path_factory", None)
+            base = factory.getbasetemp() if factory is not None else Path(tempfile.mkdtemp(prefix="sandbox-"))
+            root = base / "scenario-outputs"
+        folder = root / self.path.stem
+        video = bool(self.config.getoption("scenario_video"))
+        try:
+            keep_outputs(trajectory, folder, video=video)
+        except (OSError, RuntimeError) as err:
+            return f"could not keep the run's outputs in {folder}: {err}"
+        names = "trajectory.csv, summary.json, final.png, plots.png" + (", video.mp4" if video else "")
+        return f"this run's {names} are in {folder}"
 
     def repr_failure(self, excinfo, style=None):
         if isinstance(excinfo.value, ScenarioFailed):

@@ -20,13 +20,15 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from sandbox.config import INCH, ScenarioConfig, Units
 from sandbox.scenario import load_scenario
 from sandbox.trajectory import Trajectory
 
-__all__ = ["assert_expectations", "assert_pose_near", "overrides_from_kwargs", "run_scenario", "simulate"]
+__all__ = ["assert_expectations", "assert_pose_near", "keep_outputs", "overrides_from_kwargs", "run_scenario",
+           "simulate"]
 
 
 def overrides_from_kwargs(overrides: Mapping[str, Any] | None = None, **kwargs: Any) -> dict[str, Any]:
@@ -84,6 +86,7 @@ def assert_pose_near(
     With a `kinematics.Pose` (SI), numbers are SI unless `units` says otherwise.
     Headings compare modulo a full turn.
     """
+    __tracebackhide__ = True  # pytest shows the caller's line, not this helper's
     name = "pose"
     if isinstance(traj_or_pose, Trajectory):
         traj = traj_or_pose
@@ -124,6 +127,7 @@ def assert_pose_near(
 
 def assert_expectations(trajectory: Trajectory) -> None:
     """Assert every `[[expect]]` of the trajectory's scenario holds; the message is the table."""
+    __tracebackhide__ = True
     from sandbox.expect import evaluate_expectations, format_table
 
     results = evaluate_expectations(trajectory)
@@ -131,3 +135,23 @@ def assert_expectations(trajectory: Trajectory) -> None:
     if failed:
         table = format_table([(trajectory.config.name, r) for r in results])
         raise AssertionError(f'{len(failed)} of {len(results)} expectations of "{trajectory.config.name}" failed:\n{table}')
+
+
+def keep_outputs(trajectory: Trajectory, folder: str | os.PathLike[str], *, video: bool = False) -> Path:
+    """Write what a person needs to see why a run failed into `folder`: trajectory.csv,
+    summary.json (with each expectation's result), final.png and plots.png, and with
+    `video` also video.mp4. Returns the folder."""
+    from sandbox.expect import evaluate_expectations, write_summary
+    from sandbox.plots import PLOTS_NAME, plot_trajectory
+    from sandbox.render import Renderer, export_video
+    from sandbox.render.export import write_png
+
+    out = Path(folder)
+    trajectory.write_csv(out / "trajectory.csv")
+    write_summary(out / "summary.json", trajectory, evaluate_expectations(trajectory))
+    renderer = Renderer(trajectory)
+    write_png(out / "final.png", renderer.frame_at(renderer.end_time))
+    plot_trajectory(trajectory, out / PLOTS_NAME)
+    if video:
+        export_video(trajectory, out / "video.mp4")
+    return out

@@ -53,3 +53,41 @@ def test_ini_setting_collects_when_no_paths_are_given(pytester):
     # Explicit paths win: the ini's scenarios are not added to them.
     result = pytester.runpytest("-p", "no:cacheprovider", "test_plain.py")
     result.assert_outcomes(passed=1)
+
+
+def test_a_failing_scenario_keeps_its_outputs_where_the_message_says(pytester):
+    _layout(pytester)
+    result = pytester.runpytest("-p", "no:cacheprovider", "--scenarios", "scen/bad.toml",
+                                "--scenario-outputs", "kept")
+    result.assert_outcomes(passed=1, failed=1)  # test_plain passes
+    kept = pytester.path / "kept" / "bad"
+    result.stdout.fnmatch_lines([f"*this run's trajectory.csv, summary.json, final.png, plots.png are in {kept}*"])
+    assert sorted(p.name for p in kept.iterdir()) == ["final.png", "plots.png", "summary.json", "trajectory.csv"]
+    summary = (kept / "summary.json").read_text()
+    assert '"passed": false' in summary
+
+
+def test_the_video_is_kept_when_asked_and_the_default_folder_is_pytest_s_own(pytester):
+    _layout(pytester)
+    base = pytester.path / "base"
+    result = pytester.runpytest("-p", "no:cacheprovider", "--scenarios", "scen/bad.toml", "--scenario-video",
+                                "--basetemp", str(base))
+    result.assert_outcomes(passed=1, failed=1)
+    kept = base / "scenario-outputs" / "bad"
+    result.stdout.fnmatch_lines([f"*final.png, plots.png, video.mp4 are in {kept}*"])
+    assert (kept / "video.mp4").stat().st_size > 0
+
+
+def test_assertion_helpers_hide_their_own_frames(pytester):
+    pytester.makepyfile(test_pose="""
+        from sandbox.testing import assert_pose_near, run_scenario
+
+        def test_off():
+            trajectory = run_scenario("lecture-combined")
+            assert_pose_near(trajectory, x=30, tol=0.5)
+    """)
+    result = pytester.runpytest("-p", "no:cacheprovider")
+    result.assert_outcomes(failed=1)
+    text = result.stdout.str()
+    assert "assert_pose_near(trajectory, x=30, tol=0.5)" in text
+    assert "testing.py" not in text  # the helper's own lines are not shown
