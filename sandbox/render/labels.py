@@ -6,7 +6,8 @@ first that is clean, else the cheapest. A spot costs:
 
 - overlap with a label already placed (heavily: two labels on top of each other are
   unreadable, as "x_r" over "x_c" reads "xx_rc");
-- overlap with things that should stay visible (the robot's chassis, a tracked point's dot);
+- overlap with things that should stay visible: the robot, obstacles and arrowheads
+  (`sandbox.render.marks.Marks`, as heavily as a label) and a tracked point's dot;
 - each drawn line (an axis, a vector) the chip would cover;
 - being pushed back inside the bounds (the floor inside the walls), and a little for being
   a later candidate, so labels sit where they are expected when nothing is in the way.
@@ -19,6 +20,10 @@ boxes and lines, where numpy's per-call overhead would cost more than the arithm
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
+from math import cos as _cos
+from math import sin as _sin
+
+from sandbox.render.marks import CELL, Marks
 
 Box = tuple[float, float, float, float]
 Segment = tuple[float, float, float, float]
@@ -32,15 +37,21 @@ SEGMENT_WEIGHT = 0.15
 three places down the candidate list cost as much, so a label stays by its tip over one line."""
 SHIFT_WEIGHT = 0.5
 """Cost per label size of being pushed back inside the bounds."""
+MARK_WEIGHT = 12.0
+"""Cost of covering the robot, an obstacle or an arrowhead completely (scaled by the covered
+fraction of the chip; any cover at all costs at least a fifth of this)."""
 ORDER_WEIGHT = 0.05
 """Cost per place down the candidate list."""
 
 
 def overlap(a: Box, b: Box) -> float:
     """Area (px^2) shared by two boxes; 0 when they are apart or only touch."""
-    w = min(a[2], b[2]) - max(a[0], b[0])
-    h = min(a[3], b[3]) - max(a[1], b[1])
-    return w * h if w > 0 and h > 0 else 0.0
+    # Comparisons rather than min/max calls: the placer asks this hundreds of times a frame.
+    w = (a[2] if a[2] < b[2] else b[2]) - (a[0] if a[0] > b[0] else b[0])
+    if w <= 0:
+        return 0.0
+    h = (a[3] if a[3] < b[3] else b[3]) - (a[1] if a[1] > b[1] else b[1])
+    return w * h if h > 0 else 0.0
 
 
 def crosses(box: Box, seg: Segment) -> bool:
@@ -79,8 +90,10 @@ def beside_tip(tail: Sequence[float], tip: Sequence[float], size: tuple[int, int
                gap: float) -> list[tuple[float, float]]:
     """Candidate top-left corners for a `size` (w, h) label at an arrow's tip, in order:
     straight on past the tip, then either side of the head, then farther on, then either
-    side a little way back along the shaft. Pixels."""
+    side a little way back along the shaft, then farther out the same ways (for when the
+    near spots are taken or would cover something). Pixels."""
     w, h = size
+    tail, tip = (float(tail[0]), float(tail[1])), (float(tip[0]), float(tip[1]))  # numpy scalars are slow here
     dx, dy = tip[0] - tail[0], tip[1] - tail[1]
     length = (dx * dx + dy * dy) ** 0.5
     if length < 1e-9:
@@ -92,19 +105,34 @@ def beside_tip(tail: Sequence[float], tip: Sequence[float], size: tuple[int, int
     side = 0.5 * (w * abs(nx) + h * abs(ny)) + gap
     spots = []
     far = along + w * abs(dx) + h * abs(dy)
-    for a, s in ((along, 0.0), (0.0, side), (0.0, -side), (far, 0.0), (-0.6 * length, side), (-0.6 * length, -side)):
+    for a, s in ((along, 0.0), (0.0, side), (0.0, -side), (far, 0.0), (-0.6 * length, side), (-0.6 * length, -side),
+                 (far, side), (far, -side), (0.0, 2.0 * side), (0.0, -2.0 * side), (-0.35 * length, side),
+                 (-0.35 * length, -side), (2.0 * far, 0.0), (far, 2.0 * side), (far, -2.0 * side),
+                 # Last, well back or well aside: for a tip off the floor or boxed in.
+                 (-0.6 * length, 2.0 * side), (-0.6 * length, -2.0 * side), (-1.0 * length, 3.0 * side),
+                 (-1.0 * length, -3.0 * side), (0.0, 3.0 * side), (0.0, -3.0 * side), (-1.4 * length, 0.0)):
         cx, cy = tip[0] + dx * a + nx * s, tip[1] + dy * a + ny * s
+        spots.append((cx - w / 2.0, cy - h / 2.0))
+    # A ring around the tail, for an arrow hemmed in on every side (at a wall, in a crowd).
+    ring = length + 0.5 * (w + h) + gap
+    for k in range(12):
+        a = k * 0.5235987755982988  # 30 deg
+        cx, cy = tail[0] + ring * (dx * _cos(a) - dy * _sin(a)), tail[1] + ring * (dy * _cos(a) + dx * _sin(a))
         spots.append((cx - w / 2.0, cy - h / 2.0))
     return spots
 
 
 def around_point(anchor: Sequence[float], size: tuple[int, int], gap: float) -> list[tuple[float, float]]:
     """Candidate top-left corners for a `size` (w, h) label beside a point: the four
-    diagonal spots (up-right first, as text usually sits), then right, left, above, below."""
+    diagonal spots (up-right first, as text usually sits), then right, left, above, below;
+    then the same farther out."""
     w, h = size
-    x, y = anchor[0], anchor[1]
-    return [(x + gap, y - gap - h), (x - gap - w, y - gap - h), (x + gap, y + gap), (x - gap - w, y + gap),
-            (x + gap, y - h / 2.0), (x - gap - w, y - h / 2.0), (x - w / 2.0, y - gap - h), (x - w / 2.0, y + gap)]
+    x, y = float(anchor[0]), float(anchor[1])
+    spots = []
+    for g in (gap, 3.0 * gap, 6.0 * gap):
+        spots += [(x + g, y - g - h), (x - g - w, y - g - h), (x + g, y + g), (x - g - w, y + g),
+                  (x + g, y - h / 2.0), (x - g - w, y - h / 2.0), (x - w / 2.0, y - g - h), (x - w / 2.0, y + g)]
+    return spots
 
 
 class LabelPlacer:
@@ -120,10 +148,12 @@ class LabelPlacer:
         Lines already known (the field's axes); `add_segment` adds more.
     """
 
-    __slots__ = ("bounds", "placed", "keep_clear", "segments")
+    __slots__ = ("bounds", "placed", "keep_clear", "segments", "marks")
 
-    def __init__(self, bounds: Box, placed: Iterable[Box] = (), segments: Iterable[Segment] = ()) -> None:
+    def __init__(self, bounds: Box, placed: Iterable[Box] = (), segments: Iterable[Segment] = (),
+                 marks: Marks | None = None) -> None:
         self.bounds = bounds
+        self.marks = marks
         self.placed: list[Box] = list(placed)
         self.keep_clear: list[Box] = []
         self.segments: list[Segment] = list(segments)
@@ -146,10 +176,16 @@ class LabelPlacer:
         for other in self.placed:
             shared = overlap(box, other)
             if shared:
-                # As a fraction of the smaller box: a small label wholly covered counts in full.
-                cost += LABEL_WEIGHT * shared / min(area, max((other[2] - other[0]) * (other[3] - other[1]), 1.0))
+                # As a fraction of the smaller box: a small label wholly covered counts in full;
+                # any overlap at all costs more than covering a mark: text on text is unreadable.
+                fraction = shared / min(area, max((other[2] - other[0]) * (other[3] - other[1]), 1.0))
+                cost += LABEL_WEIGHT * max(0.3, fraction)
         for other in self.keep_clear:
             cost += KEEP_CLEAR_WEIGHT * overlap(box, other) / area
+        if self.marks is not None:
+            cells = self.marks.covered(box)
+            if cells:
+                cost += MARK_WEIGHT * max(0.2, min(1.0, cells * CELL * CELL / area))
         if cost >= limit:
             return cost
         for seg in self.segments:

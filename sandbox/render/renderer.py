@@ -19,9 +19,11 @@ from kinematics import Pose
 from kinematics.transforms import apply_homogeneous
 from sandbox.config import INCH, LAYERS, Obstacle
 from sandbox.render import draw, style
-from sandbox.render.hud import Hud, number
+from sandbox.render.hud import number
+from sandbox.render.panel import Hud
 from sandbox.render.labels import LabelPlacer, around_point, beside_tip
 from sandbox.render.layout import ONE, FrameLayout, to_fixed
+from sandbox.render.marks import Lanes, Marks
 from sandbox.render.sampling import FrameState, TrajectorySampler
 from sandbox.render.sketch import RobotSketch
 from sandbox.render.style import Sizes
@@ -40,9 +42,9 @@ file tracks (a thousand labelled points would cover the field and take seconds a
 
 # Labels are placed in this order, so the earlier ones keep their natural spot: the robot's
 # axes first (they move with the robot and are what the lecture is about), then the tracked
-# points' readouts, then the camera's axes, which give way to both, then a note on an
-# odometry estimate that has left the field.
-ROBOT_AXES, POINTS, CAMERA_AXES, ODOMETRY = 0, 1, 2, 3
+# points' readouts, then the field's axes (whose arrows never move), then the camera's axes,
+# which give way to all of them, then a note on an odometry estimate that has left the field.
+ROBOT_AXES, POINTS, FIELD_AXES, CAMERA_AXES, ODOMETRY = 0, 1, 2, 3, 4
 
 LabelRequest = tuple[int, list[tuple[str, tuple[int, int, int]]], float, tuple[int, int], list[tuple[float, float]]]
 """(priority, lines of (text, colour), font scale, chip size (w, h) px, candidate top-left corners px)."""
@@ -109,13 +111,17 @@ class Renderer:
         self._points_field = np.array([(p.x, p.y) for p in config.points], dtype=float).reshape(-1, 2)
         self._points_px = to_fixed(self.layout.to_pixels(self._points_field))
         self._trail_px = to_fixed(self.layout.to_pixels(self._sampler.poses[:, :2]))
-        self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes)
+        self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes, self.layers)
         # The field axes' labels and arrows are in the background; each frame's labels avoid them.
-        self._static_labels: list[tuple[float, float, float, float]] = []
         self._static_segments: list[tuple[float, float, float, float]] = []
-        self._static_chips: list[tuple[list[tuple[str, tuple[int, int, int]]], tuple[int, int], float]] = []
+        self._field_axes_labels: list[LabelRequest] = []
         self._label_boxes: list[tuple[str, tuple[float, float, float, float]]] = []
+        # What labels must leave visible (obstacles, arrowheads, the robot) and the arrows
+        # drawn so far: the static ones once, then a copy per frame.
+        self._marks = Marks(self.layout.panel_x, self.layout.height)
+        self._lanes = Lanes(self._lane_spacing())
         self._background = self._draw_background()
+        self._static_marks, self._static_lanes = self._marks, self._lanes
         # The trail up to the last row drawn, baked onto a copy of the background; frames
         # asked for in time order only add the new segments (see `_trail_base`).
         self._trail_canvas: np.ndarray | None = None
@@ -154,6 +160,12 @@ class Renderer:
         return list(self._label_boxes)
 
     @property
+    def marks(self) -> Marks:
+        """What the last frame's labels had to leave visible: `marks.polygons` lists the robot
+        (chassis and wheels), the obstacles and every arrowhead, as (kind, (M, 2) pixels)."""
+        return self._marks
+
+    @property
     def floor_box(self) -> tuple[int, int, int, int]:
         """The floor inside the walls in pixels (x0, y0, x1, y1), x1 and y1 exclusive: where labels go."""
         return self._field_box
@@ -177,8 +189,15 @@ class Renderer:
         canvas = out[:, : self.layout.panel_x]
         # Labels are collected while drawing and placed last, in priority order, so they
         # neither collide nor hide under later layers.
-        placer = LabelPlacer(self._field_box, self._static_labels, self._static_segments)
-        requests: list[LabelRequest] = []
+        self._marks = self._static_marks.copy()
+        self._lanes = Lanes(self._lanes.spacing, self._static_lanes.segments)
+        placer = LabelPlacer(self._field_box, (), self._static_segments, self._marks)
+        requests: list[LabelRequest] = list(self._field_axes_labels)
+        axes_px = robot_px[self._sketch.axes]
+        if "axes" in layers:
+            # The robot's frame keeps its place on the robot; vectors along its axes move aside.
+            for k in (1, 2):
+                self._lanes.place(axes_px[0] / ONE, axes_px[k] / ONE)
         if "trail" in layers:
             self._draw_trail_tip(canvas, state, centre_px)
         if "field" in layers:
@@ -187,14 +206,12 @@ class Renderer:
             self._draw_odometry(canvas, state)
         if "robot" in layers:
             self._draw_robot(canvas, robot_px)
-            # A turned chassis's bounding box reaches far past its corners, so labels are kept
-            # off its outline and its middle instead.
-            chassis = robot_px[self._sketch.chassis] / ONE
-            for a, b in zip(chassis, np.roll(chassis, -1, axis=0)):
-                placer.add_segment(a, b)
-            centre = chassis.mean(axis=0)
-            half = 0.25 * float(np.hypot(*(chassis[0] - chassis[2])))
-            placer.add_keep_clear((centre[0] - half, centre[1] - half, centre[0] + half, centre[1] + half))
+            sketch = self._sketch
+            self._marks.add("robot", robot_px[sketch.chassis] / ONE, self.sizes.line)
+            for i in range(4):
+                self._marks.add("robot", robot_px[sketch.wheels][4 * i: 4 * i + 4] / ONE)
+        if "robot" in layers:
+            self._draw_twist(canvas, state, centre_px)
         if "forces" in layers:
             self._draw_forces(canvas, state, image_from_robot)
         if "odometry" in layers:
@@ -213,7 +230,7 @@ class Renderer:
             self._draw_camera_axes(canvas, robot_px, placer, requests)
         self._draw_labels(canvas, placer, requests)
         if "hud" in layers:
-            self._hud.dynamic(out, state, field_from_robot, self._points_field, points_robot)
+            self._hud.dynamic(out, state, field_from_robot, self._points_field, points_robot, state.powers)
         return out
 
     # ------------------------------------------------------------- background
@@ -235,7 +252,6 @@ class Renderer:
             self._draw_field_axes(square)
         if "hud" in self.layers:
             self._hud.static(img)
-            self._hud.legend(img, self.layers)
         img[:, layout.panel_x - max(1, sizes.thin)] = style.PANEL_RULE
         return img
 
@@ -278,6 +294,7 @@ class Renderer:
             return
         pts = to_fixed(apply_homogeneous(self.layout.image_from_field @ field_from_obstacle, outline))
         fill, edge = (style.ELEMENT, style.ELEMENT_EDGE) if obstacle.movable else (style.OBSTACLE, style.OBSTACLE_EDGE)
+        self._marks.add("obstacle", pts / ONE, self.sizes.thin)
         draw.fill(img, pts, fill)
         draw.polyline(img, pts, edge, self.sizes.thin)
         if obstacle.movable:
@@ -291,40 +308,55 @@ class Renderer:
         pts = to_fixed(self.layout.to_pixels([(0.0, 0.0), (length, 0.0), (0.0, length)]))
         placer = LabelPlacer(self._field_box)
         requests: list[LabelRequest] = []
-        self._axis_pair(img, pts, ("x_f", "y_f"), self.sizes.line + 1, placer, requests, 0)
-        # Placed once, but drawn in every frame, on top: the vectors from the origin would
-        # otherwise run across these labels.
-        self._static_chips = [(lines, placer.place(candidates, size), scale)
-                              for _, lines, scale, size, candidates in requests]
-        self._static_labels = placer.placed
+        self._axis_pair(img, pts, ("x_f", "y_f"), self.sizes.line + 1, placer, requests, FIELD_AXES)
+        # The arrows are in the background; their labels are placed with each frame's, first,
+        # so they keep their spot unless the robot or an arrowhead comes under it.
+        self._field_axes_labels = requests
         self._static_segments = placer.segments
 
     # ------------------------------------------------------------------ layers
     def _axis_pair(self, img: np.ndarray, pts: np.ndarray, labels: tuple[str, str], thickness: int,
-                   placer: LabelPlacer, requests: list[LabelRequest], priority: int, small: bool = False) -> None:
+                   placer: LabelPlacer, requests: list[LabelRequest], priority: int, small: bool = False,
+                   lane: bool = True) -> None:
         """Arrows from pts[0] to pts[1] (x, red) and pts[2] (y, green), fixed-point pixels;
         their labels are requested, to be placed with the others."""
-        head = (5.0 if small else 7.0) * self.sizes.k
-        draw.arrow(img, pts[0], pts[1], style.AXIS_X, thickness, head)
-        draw.arrow(img, pts[0], pts[2], style.AXIS_Y, thickness, head)
-        origin = pts[0] / ONE
-        scale, th = self.sizes.label_scale * (0.85 if small else 1.0), self.sizes.text_thickness
-        gap = 2.0 + 2.0 * self.sizes.k
-        for tip, label, colour in ((pts[1], labels[0], style.AXIS_X_TEXT), (pts[2], labels[1], style.AXIS_Y_TEXT)):
-            tip = tip / ONE
-            placer.add_segment(origin, tip)
+        head = (6.0 if small else 7.0) * self.sizes.k + 2.0
+        tips = (self._arrow(img, pts[0], pts[1], style.AXIS_X, thickness, head, lane=lane),
+                self._arrow(img, pts[0], pts[2], style.AXIS_Y, thickness, head, lane=lane))
+        scale = max(self.sizes.label_scale * (0.85 if small else 1.0), style.MIN_TEXT_SCALE)
+        th = self.sizes.text_thickness
+        gap = 6.0 + 2.0 * self.sizes.k  # clear of the head as the keep-out grid marks it
+        for (tail, tip), label, colour in zip(tips, labels, (style.AXIS_X_TEXT, style.AXIS_Y_TEXT)):
+            placer.add_segment(tail, tip)
             size = draw.label_size([label], scale, th)
-            requests.append((priority, [(label, colour)], scale, size, beside_tip(origin, tip, size, gap)))
+            requests.append((priority, [(label, colour)], scale, size, beside_tip(tail, tip, size, gap)))
+
+    def _lane_spacing(self) -> float:
+        """How far apart (px) two arrows along one line are drawn: clear of each other's heads."""
+        return 3.0 * self.sizes.line + 2.0
+
+    def _arrow(self, img: np.ndarray, tail: np.ndarray, tip: np.ndarray, colour, thickness: int, head: float, *,
+               casing: bool = False, lane: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Draw an arrow (fixed-point ends), moved off any arrow it would lie along (unless
+        `lane` is False: its place was taken already), and mark its head for the labels to
+        avoid. With `casing`, a dark rim first, so a light arrow reads over a light floor.
+        Returns the (tail, tip) drawn, float pixels."""
+        a, b = np.asarray(tail, dtype=float) / ONE, np.asarray(tip, dtype=float) / ONE
+        if lane:
+            a, b = self._lanes.place(a, b)
+        ends = to_fixed(np.array([a, b]))
+        if casing:
+            draw.arrow(img, ends[0], ends[1], style.ARROW_CASING, thickness + 2, head + 1.0)
+        draw.arrow(img, ends[0], ends[1], colour, thickness, head)
+        self._marks.add_arrowhead(a, b, head, thickness)
+        return a, b
 
     def _draw_labels(self, img: np.ndarray, placer: LabelPlacer, requests: list[LabelRequest]) -> None:
         th = self.sizes.text_thickness
-        for lines, corner, scale in self._static_chips:
-            draw.label(img, lines, corner, scale, th)
         ordered = sorted(requests, key=lambda r: r[0])
         for _, lines, scale, size, candidates in ordered:
             draw.label(img, lines, placer.place(candidates, size), scale, th)
-        # placer.placed starts with the static boxes, in the static chips' order.
-        names = [lines[0][0] for lines, _, _ in self._static_chips] + [r[1][0][0] for r in ordered]
+        names = [r[1][0][0] for r in ordered]
         self._label_boxes = list(zip(names, placer.placed))
 
     def _draw_movable(self, img: np.ndarray, state: FrameState) -> None:
@@ -378,7 +410,7 @@ class Renderer:
                 reach = min(reach, (lo - c) / d)
         tip = robot + max(reach, 0.0) * direction
         sizes = self.sizes
-        draw.arrow(img, to_fixed(robot), to_fixed(tip), style.ODOMETRY, sizes.thin, 9.0 * sizes.k)
+        self._arrow(img, to_fixed(robot), to_fixed(tip), style.ODOMETRY, sizes.line, 9.0 * sizes.k, casing=True)
         units, digits = self.trajectory.config.units, self._hud.precision.length
         ox, oy = units.length_from_si(np.asarray(odometry[:2], dtype=float))
         lines = [(f"odometry ({number(ox, digits)}, {number(oy, digits)}) off the field", style.ODOMETRY)]
@@ -407,10 +439,15 @@ class Renderer:
         ends = to_fixed(apply_homogeneous(image_from_robot, np.concatenate(
             [sketch.wheel_centres, sketch.force_tips(state.wheel_forces)])))
         radius = self.layout.metres_to_pixels(1.6 * self.trajectory.config.robot.wheel_radius)
+        # Width shows the size too: from the line width at the smallest force to about twice it at the cap.
+        fractions = np.abs(sketch.force_lengths(state.wheel_forces)) / sketch.full_length
         for i in range(4):
             if state.slip[i]:
+                draw.circle(img, ends[i], radius, style.ARROW_CASING, sizes.line + 2)
                 draw.circle(img, ends[i], radius, style.SLIP, sizes.line)
-            draw.arrow(img, ends[i], ends[4 + i], style.FORCE, sizes.line, 8.0 * sizes.k)
+            if fractions[i] > 0:
+                thickness = max(1, int(round(sizes.line * (0.6 + 1.2 * fractions[i]))))
+                self._arrow(img, ends[i], ends[4 + i], style.FORCE, thickness, 7.0 * sizes.k + 2.0, casing=True)
 
     def _draw_camera(self, img: np.ndarray, px: np.ndarray) -> None:
         sketch, sizes = self._sketch, self.sizes
@@ -443,14 +480,24 @@ class Renderer:
     def _draw_vectors(self, img: np.ndarray, centre_px: np.ndarray, placer: LabelPlacer) -> None:
         sizes = self.sizes
         origin = to_fixed(self.layout.to_pixels([(0.0, 0.0)]))[0]
-        head = 10.0 * sizes.k
-        draw.arrow(img, origin, centre_px, style.FIELD_VECTOR, sizes.line, head)
-        placer.add_segment(origin / ONE, centre_px / ONE)
+        head = 9.0 * sizes.k + 2.0
+        placer.add_segment(*self._arrow(img, origin, centre_px, style.FIELD_VECTOR, sizes.line, head))
         for p in self._points_px[:MAX_LABELLED_POINTS]:
-            draw.arrow(img, origin, p, style.FIELD_POINT_VECTOR, sizes.line, head)
-            draw.arrow(img, centre_px, p, style.ROBOT_VECTOR, sizes.line, head)
-            placer.add_segment(origin / ONE, p / ONE)
-            placer.add_segment(centre_px / ONE, p / ONE)
+            placer.add_segment(*self._arrow(img, origin, p, style.FIELD_POINT_VECTOR, sizes.line, head))
+            placer.add_segment(*self._arrow(img, centre_px, p, style.ROBOT_VECTOR, sizes.line, head))
+
+    def _draw_twist(self, img: np.ndarray, state: FrameState, centre_px: np.ndarray) -> None:
+        """The robot's velocity as an arrow from its centre, in the field: the twist's (vx, vy)
+        turned by the heading. The robot's top speed r * omega_free draws as long as the robot."""
+        robot = self.trajectory.config.robot
+        top = max(robot.wheel_radius * robot.motor.free_speed, 1e-9)
+        c, s = math.cos(float(state.pose[2])), math.sin(float(state.pose[2]))
+        vx, vy = float(state.twist[0]), float(state.twist[1])
+        v_field = np.array([c * vx - s * vy, s * vx + c * vy]) / top * robot.length
+        if float(np.hypot(*v_field)) * self.layout.pixels_per_metre < 3.0:
+            return  # standing still (or nearly): no arrow
+        tip = centre_px + to_fixed(v_field * np.array([1.0, -1.0]) * self.layout.pixels_per_metre)
+        self._arrow(img, centre_px, tip, style.TWIST, self.sizes.line + 1, 9.0 * self.sizes.k + 2.0, casing=True)
 
     def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray, placer: LabelPlacer,
                      requests: list[LabelRequest]) -> None:
@@ -477,4 +524,5 @@ class Renderer:
             requests.append((POINTS, lines, scale, size, around_point(anchor, size, gap)))
 
     def _draw_axes(self, img: np.ndarray, px: np.ndarray, placer: LabelPlacer, requests: list[LabelRequest]) -> None:
-        self._axis_pair(img, px[self._sketch.axes], ("x_r", "y_r"), self.sizes.line, placer, requests, ROBOT_AXES)
+        self._axis_pair(img, px[self._sketch.axes], ("x_r", "y_r"), self.sizes.line, placer, requests, ROBOT_AXES,
+                        lane=False)

@@ -35,6 +35,9 @@ class FrameState:
         rad/s and N (signed, along each traction direction), lf lb rb rf.
     slip : np.ndarray, shape (4,), bool
         The wheel's traction cap was hit.
+    powers : np.ndarray, shape (4,)
+        The motor powers the program set, in [-1, 1], lf lb rb rf (held, not interpolated:
+        the program sets them once a tick).
     obstacle_poses : np.ndarray, shape (K, 3)
         Each obstacle's pose; field frame.
     points_in_view : np.ndarray, shape (P,), bool, or None
@@ -48,6 +51,7 @@ class FrameState:
     wheel_speeds: np.ndarray
     wheel_forces: np.ndarray
     slip: np.ndarray
+    powers: np.ndarray
     odometry: np.ndarray
     contacts: int
     obstacle_poses: np.ndarray
@@ -87,7 +91,7 @@ class TrajectorySampler:
         At least one row; `t` strictly increasing.
     """
 
-    __slots__ = ("_t", "_pose", "_twist", "_wheel_speeds", "_wheel_forces", "_slip", "_odometry",
+    __slots__ = ("_t", "_pose", "_twist", "_wheel_speeds", "_wheel_forces", "_slip", "_powers", "_odometry",
                  "_contacts", "_obstacles", "_in_view")
 
     def __init__(self, trajectory: Trajectory) -> None:
@@ -100,7 +104,7 @@ class TrajectorySampler:
         k = len(trajectory.config.field.obstacles)
         p = len(trajectory.config.points)
         for name, shape in (("pose", (n, 3)), ("twist", (n, 3)), ("wheel_speeds", (n, 4)),
-                            ("wheel_forces", (n, 4)), ("slip", (n, 4)), ("odometry", (n, 3)),
+                            ("wheel_forces", (n, 4)), ("slip", (n, 4)), ("powers", (n, 4)), ("odometry", (n, 3)),
                             ("contacts", (n,)), ("obstacle_poses", (n, k, 3)), ("points_robot", (n, p, 2))):
             _check_shape(name, getattr(trajectory, name), shape)
         if trajectory.points_in_view is not None:
@@ -111,6 +115,7 @@ class TrajectorySampler:
         self._wheel_speeds = np.asarray(trajectory.wheel_speeds, dtype=float)
         self._wheel_forces = np.asarray(trajectory.wheel_forces, dtype=float)
         self._slip = np.asarray(trajectory.slip, dtype=bool)
+        self._powers = np.asarray(trajectory.powers, dtype=float)
         self._odometry = _unwrap_last(trajectory.odometry)
         self._contacts = np.asarray(trajectory.contacts)
         poses = trajectory.obstacle_poses
@@ -137,6 +142,7 @@ class TrajectorySampler:
         self._wheel_speeds = np.concatenate([self._wheel_speeds, tail._wheel_speeds])
         self._wheel_forces = np.concatenate([self._wheel_forces, tail._wheel_forces])
         self._slip = np.concatenate([self._slip, tail._slip])
+        self._powers = np.concatenate([self._powers, tail._powers])
         self._odometry = _joined_angles(self._odometry, tail._odometry)
         self._contacts = np.concatenate([self._contacts, tail._contacts])
         self._obstacles = _joined_angles(self._obstacles, tail._obstacles)
@@ -187,6 +193,7 @@ class TrajectorySampler:
             wheel_speeds=lerp(self._wheel_speeds),
             wheel_forces=lerp(self._wheel_forces),
             slip=self._slip[row],
+            powers=self._powers[row],
             odometry=lerp(self._odometry),
             contacts=int(self._contacts[row]),
             obstacle_poses=lerp(self._obstacles),

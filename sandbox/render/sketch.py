@@ -33,6 +33,12 @@ WHEEL_WIDTH = 0.038
 WHEEL_DRAW_SCALE = 1.5
 """Wheels are drawn larger than life: at true size their rollers would be sub-pixel."""
 
+FORCE_MIN = 0.35
+"""A wheel force arrow is at least this fraction of its full length (see `force_lengths`)."""
+
+FORCE_DEADBAND = 0.01
+"""Below this fraction of the traction cap a wheel force draws no arrow (it is zero)."""
+
 ROLLERS_PER_WHEEL = 3
 WEDGE_STEPS = 24
 
@@ -56,7 +62,10 @@ class RobotSketch:
     camera_wedge: slice | None
     wheel_centres: np.ndarray
     metres_per_newton: float
-    """Drawn arrow length per newton of wheel force (m/N)."""
+    """Drawn arrow length per newton of wheel force at full scale (m/N): the traction cap
+    draws `full_length`."""
+    full_length: float
+    """Drawn length (m) of a wheel force at the traction cap: 60 % of the robot's length."""
 
     @classmethod
     def from_config(cls, robot: RobotConfig, camera: CameraConfig | None) -> RobotSketch:
@@ -93,13 +102,13 @@ class RobotSketch:
         add("front", [(tip, 0.0), (tip - 0.22 * half_length, 0.2 * half_width),
                       (tip - 0.22 * half_length, -0.2 * half_width)])
         # Longer than the chassis, so the arrows and their labels stand clear of it.
-        axis_length = 1.45 * max(half_length, half_width)
+        axis_length = 2.0 * max(half_length, half_width)
         add("axes", [(0.0, 0.0), (axis_length, 0.0), (0.0, axis_length)])
 
         if camera is not None:
             mount = robot_from_camera(Pose(camera.x, camera.y, camera.heading))
             # Short, so the camera frame reads as a small frame at the mount, not a second robot frame.
-            cam_axis = 0.45 * axis_length
+            cam_axis = 0.5 * axis_length
             add("camera_axes", mount @ np.array([(0.0, 0.0), (cam_axis, 0.0), (0.0, cam_axis)]))
             angles = np.linspace(-camera.fov / 2.0, camera.fov / 2.0, WEDGE_STEPS)
             arc = camera.range * np.stack([np.cos(angles), np.sin(angles)], axis=1)  # in the camera frame
@@ -118,8 +127,23 @@ class RobotSketch:
             camera_wedge=slices.get("camera_wedge"),
             wheel_centres=centres,
             metres_per_newton=0.6 * robot.length / cap,
+            full_length=0.6 * robot.length,
         )
 
+    def force_lengths(self, wheel_forces: np.ndarray) -> np.ndarray:
+        """Signed drawn lengths (4,) in metres for wheel forces (4,) in newtons.
+
+        A force under `FORCE_DEADBAND` of the traction cap draws nothing; any other is at
+        least `FORCE_MIN` of the full length, so the small forces of steady motion stay
+        readable arrows instead of dots, and grows linearly to the full length at the cap.
+        """
+        f = np.asarray(wheel_forces, dtype=float)
+        cap = self.metres_per_newton
+        full = np.abs(f) * cap  # metres if drawn to scale; the cap draws `full_length`
+        fraction = np.clip(full / self.full_length, 0.0, 1.0)
+        length = self.full_length * (FORCE_MIN + (1.0 - FORCE_MIN) * fraction)
+        return np.where(fraction < FORCE_DEADBAND, 0.0, np.sign(f) * length)
+
     def force_tips(self, wheel_forces: np.ndarray) -> np.ndarray:
-        """Arrow tips (4, 2), robot frame, for signed wheel forces (4,) in newtons."""
-        return self.wheel_centres + traction_directions() * (np.asarray(wheel_forces)[:, None] * self.metres_per_newton)
+        """Arrow tips (4, 2), robot frame, for signed wheel forces (4,) in newtons (`force_lengths`)."""
+        return self.wheel_centres + traction_directions() * self.force_lengths(wheel_forces)[:, None]

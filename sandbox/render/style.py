@@ -13,44 +13,69 @@ import cv2
 
 FONT = cv2.FONT_HERSHEY_SIMPLEX
 
-# BGR colours.
-PANEL = (38, 32, 30)
-PANEL_RULE = (80, 72, 68)
-TEXT = (235, 235, 235)
-TEXT_DIM = (165, 160, 155)
-TEXT_OUTLINE = (25, 25, 25)
-OFF_FIELD = (52, 48, 46)
-TILE_A = (150, 150, 150)
-TILE_B = (141, 141, 141)
-TILE_SEAM = (112, 112, 112)
-WALL = (62, 62, 66)
-WALL_EDGE = (195, 195, 200)
-OBSTACLE = (105, 92, 84)
-OBSTACLE_EDGE = (45, 40, 38)
-ELEMENT = (40, 175, 235)
-ELEMENT_EDGE = (20, 80, 120)
-CHASSIS = (110, 78, 52)
-CHASSIS_EDGE = (235, 225, 215)
-WHEEL = (34, 34, 36)
-ROLLER = (175, 175, 180)
-FRONT = (60, 230, 255)
-AXIS_X = (0, 0, 225)
-AXIS_Y = (0, 165, 0)
-AXIS_X_TEXT = (90, 90, 255)
-AXIS_Y_TEXT = (90, 220, 90)
-FIELD_POINT_TEXT = (60, 215, 255)
-ROBOT_VECTOR_TEXT = (235, 130, 220)
-CAMERA = (215, 200, 40)
-POINT = (200, 40, 200)
-FIELD_VECTOR = (0, 130, 255)
-FIELD_POINT_VECTOR = (0, 200, 255)
-ROBOT_VECTOR = (180, 50, 150)
-FORCE = (255, 150, 20)
-SLIP = (40, 40, 255)
-TRAIL = (80, 230, 150)  # lime: apart from the yellow field->p vector
-ODOMETRY = (255, 255, 255)
-BAR = (200, 160, 60)
-BAR_NEGATIVE = (60, 140, 230)
+
+def bgr(r: int, g: int, b: int) -> tuple[int, int, int]:
+    """OpenCV's BGR order from the usual RGB."""
+    return (b, g, r)
+
+
+# One colour, one meaning (the test checks that the colours in the legend are apart and that
+# every text colour reads at WCAG AA contrast on its ground). Frame axes keep the RGB = xyz
+# habit: x red, y green. The lecture's vectors are warm when they start at the field origin
+# (t orange, ^f p yellow) and violet when they start at the robot (^r p). The forces are sky
+# blue, a ring of it marks a force held at the traction limit. Everything else that moves
+# on the field (the robot, the trail, obstacles) is neutral, so the signal colours stand out.
+PANEL = bgr(30, 32, 38)
+PANEL_RULE = bgr(68, 72, 80)
+TEXT = bgr(235, 235, 235)
+TEXT_DIM = bgr(170, 172, 178)
+TEXT_OUTLINE = bgr(25, 25, 25)
+OFF_FIELD = bgr(46, 48, 52)
+TILE_A = bgr(150, 150, 150)
+TILE_B = bgr(141, 141, 141)
+TILE_SEAM = bgr(112, 112, 112)
+WALL = bgr(66, 62, 62)
+WALL_EDGE = bgr(200, 195, 195)
+OBSTACLE = bgr(84, 92, 105)
+OBSTACLE_EDGE = bgr(38, 40, 45)
+ELEMENT = bgr(180, 120, 60)  # a movable game element: wood brown, no arrow uses it
+ELEMENT_EDGE = bgr(80, 50, 20)
+CHASSIS = bgr(52, 78, 110)
+CHASSIS_EDGE = bgr(215, 225, 235)
+WHEEL = bgr(36, 34, 34)
+ROLLER = bgr(180, 175, 175)
+FRONT = CHASSIS_EDGE  # the front marker is part of the robot's drawing, not a signal
+AXIS_X = bgr(230, 50, 45)
+AXIS_Y = bgr(20, 170, 60)
+FIELD_VECTOR = bgr(255, 150, 0)
+FIELD_POINT_VECTOR = bgr(240, 225, 40)
+ROBOT_VECTOR = bgr(170, 110, 255)
+FORCE = bgr(80, 185, 255)
+SLIP = FORCE  # a ring of the force colour: this wheel's force is held at the traction cap
+TWIST = bgr(0, 225, 255)
+TRAIL = bgr(45, 45, 55)  # pen on the floor
+ODOMETRY = bgr(255, 80, 220)
+CAMERA = bgr(255, 235, 170)  # a beam of warm light
+POINT = bgr(20, 20, 24)
+POINT_RIM = bgr(245, 245, 245)
+ARROW_CASING = bgr(20, 20, 24)
+BAR = bgr(150, 165, 190)
+POWER = bgr(225, 225, 225)
+
+# Text on the field's dark chips, lighter than the lines they name so they read at AA.
+AXIS_X_TEXT = bgr(255, 140, 130)
+AXIS_Y_TEXT = bgr(110, 225, 120)
+FIELD_VECTOR_TEXT = bgr(255, 175, 60)
+FIELD_POINT_TEXT = FIELD_POINT_VECTOR
+ROBOT_VECTOR_TEXT = bgr(200, 165, 255)
+ODOMETRY_TEXT = bgr(255, 140, 230)
+
+CHIP_ALPHA = 0.85
+"""Opacity of a label's dark chip: enough that its text reads at WCAG AA even over white."""
+
+MIN_TEXT_SCALE = 0.6
+"""The smallest font scale anywhere: capitals 12 px tall (a line with descenders 16 px),
+what a person at the back of a room can still read on a projected 640 x 360 frame."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -75,20 +100,26 @@ class Sizes:
     def text_thickness(self) -> int:
         return max(1, int(round(1.2 * self.k)))
 
+    def _text(self, at_720: float) -> float:
+        return max(at_720 * self.k, MIN_TEXT_SCALE)
+
     @property
     def title_scale(self) -> float:
-        return 0.78 * self.k
+        return self._text(0.85)
 
     @property
     def hud_scale(self) -> float:
-        return 0.55 * self.k
+        return self._text(0.64)
 
     @property
     def small_scale(self) -> float:
-        return 0.46 * self.k
+        return self._text(0.6)
 
     @property
     def label_scale(self) -> float:
-        # Field labels sit on chips with room around them, so below 720 px they shrink less
-        # than the rest: at 0.5 * k a 360 px frame's labels would be 6 px tall, unreadable.
-        return max(0.5 * self.k, 0.34)
+        return self._text(0.6)
+
+    @property
+    def compact(self) -> bool:
+        """A small frame (under 540 px tall): the HUD keeps its text size and shows less."""
+        return self.height < 540

@@ -1,0 +1,147 @@
+"""What a label must leave visible, and arrows kept off each other.
+
+`Marks` holds one frame's robot, obstacles and arrowheads as pixel polygons, and rasterises
+them onto a coarse grid (`CELL` px) so that the label placer asks "does this box cover any
+of them?" in constant time, however many there are (an integral image). Cells are marked
+generously (every cell a polygon touches), so a box the grid calls clear is clear.
+
+`Lanes` keeps arrows that would lie on top of each other apart: an arrow along the same line
+as one already drawn, overlapping it (the translation t over x_f when the robot is on the x
+axis; ^r p under ^f p when the robot is at the origin; the camera's x_c along the robot's
+x_r), is moved sideways by a few pixels, so both show.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+CELL = 2
+"""Grid cell size (pixels) of the keep-out raster."""
+
+HEAD_ANGLE = math.radians(45.0)
+"""Half-angle of an arrowhead as cv2.arrowedLine (so `draw.arrow`) draws it."""
+
+
+def arrowhead(tail: np.ndarray, tip: np.ndarray, head_px: float) -> np.ndarray | None:
+    """The triangle (3, 2) an arrowhead covers, pixels; None for an arrow too short to draw.
+
+    The head is `head_px` long, or half the arrow when that is shorter (as `draw.arrow`).
+    """
+    tail, tip = np.asarray(tail, dtype=float), np.asarray(tip, dtype=float)
+    d = tip - tail
+    length = float(np.hypot(*d))
+    if length < 0.5:
+        return None
+    head = min(head_px, 0.5 * length)
+    back = -d / length * head
+    c, s = math.cos(HEAD_ANGLE), math.sin(HEAD_ANGLE)
+    left = np.array([c * back[0] - s * back[1], s * back[0] + c * back[1]])
+    right = np.array([c * back[0] + s * back[1], -s * back[0] + c * back[1]])
+    return np.array([tip, tip + left, tip + right])
+
+
+class Marks:
+    """Keep-out polygons of one frame, by kind ("robot", "obstacle", "arrowhead").
+
+    Parameters
+    ----------
+    width, height : int
+        The drawing's size in pixels.
+    """
+
+    __slots__ = ("width", "height", "polygons", "_grid", "_integral")
+
+    def __init__(self, width: int, height: int) -> None:
+        self.width, self.height = int(width), int(height)
+        self.polygons: list[tuple[str, np.ndarray]] = []
+        self._grid = np.zeros((-(-self.height // CELL), -(-self.width // CELL)), dtype=np.uint8)
+        self._integral: np.ndarray | None = None
+
+    def copy(self) -> Marks:
+        out = Marks.__new__(Marks)
+        out.width, out.height = self.width, self.height
+        out.polygons = list(self.polygons)
+        out._grid = self._grid.copy()
+        out._integral = None
+        return out
+
+    def add(self, kind: str, polygon_px: np.ndarray, pad: float = 0.0) -> None:
+        """A polygon (M, 2) in pixels that labels should not cover; `pad` px of margin around it."""
+        pts = np.asarray(polygon_px, dtype=float).reshape(-1, 2)
+        if pts.shape[0] == 0 or not np.all(np.isfinite(pts)):
+            return
+        self.polygons.append((kind, pts))
+        cells = np.rint(pts / CELL * 16.0).astype(np.int32).reshape(-1, 1, 2)
+        thickness = 1 + 2 * int(math.ceil(pad / CELL))
+        cv2.fillPoly(self._grid, [cells], 1, cv2.LINE_8, 4)
+        cv2.polylines(self._grid, [cells], True, 1, thickness, cv2.LINE_8, 4)
+        self._integral = None
+
+    def add_arrowhead(self, tail: np.ndarray, tip: np.ndarray, head_px: float, pad: float = 0.0) -> None:
+        triangle = arrowhead(tail, tip, head_px)
+        if triangle is not None:
+            self.add("arrowhead", triangle, pad)
+
+    def covered(self, box: tuple[float, float, float, float]) -> int:
+        """How many marked cells the box (x0, y0, x1, y1) px, x1 and y1 exclusive, touches."""
+        if self._integral is None:
+            self._integral = cv2.integral(self._grid)
+        rows, cols = self._grid.shape
+        c0 = min(max(int(box[0] // CELL), 0), cols)
+        r0 = min(max(int(box[1] // CELL), 0), rows)
+        c1 = min(max(int(math.ceil(box[2] / CELL)), 0), cols)
+        r1 = min(max(int(math.ceil(box[3] / CELL)), 0), rows)
+        if c1 <= c0 or r1 <= r0:
+            return 0
+        s = self._integral
+        return int(s[r1, c1] - s[r0, c1] - s[r1, c0] + s[r0, c0])
+
+
+class Lanes:
+    """Arrows drawn so far (pixels); `place` moves a new one off any it would lie along."""
+
+    __slots__ = ("segments", "spacing")
+
+    def __init__(self, spacing: float, segments: list | None = None) -> None:
+        self.spacing = float(spacing)
+        self.segments: list[tuple[tuple[float, float], tuple[float, float]]] = list(segments or [])
+
+    def _blocked(self, tail: np.ndarray, tip: np.ndarray) -> bool:
+        tx, ty = float(tail[0]), float(tail[1])
+        dx, dy = float(tip[0]) - tx, float(tip[1]) - ty
+        length = math.hypot(dx, dy)
+        if length < 1.0:
+            return False
+        ux, uy = dx / length, dy / length
+        for (ax, ay), (bx, by) in self.segments:
+            ex, ey = bx - ax, by - ay
+            other = math.hypot(ex, ey)
+            if other < 1.0 or abs(ux * ey - uy * ex) / other > 0.1:  # more than ~6 deg apart
+                continue
+            # Sideways distance of the other segment from this line, and overlap along it.
+            if abs(-uy * (ax - tx) + ux * (ay - ty)) >= self.spacing * 0.9:
+                continue
+            s0 = ux * (ax - tx) + uy * (ay - ty)
+            s1 = ux * (bx - tx) + uy * (by - ty)
+            if min(max(s0, s1), length) - max(min(s0, s1), 0.0) > 2.0:
+                return True
+        return False
+
+    def place(self, tail: np.ndarray, tip: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`tail`, `tip` (float px), moved sideways by whole `spacing`s until clear of every
+        arrow already placed (left, right, twice left, ...; at most three tries), and recorded."""
+        tail, tip = np.asarray(tail, dtype=float), np.asarray(tip, dtype=float)
+        d = tip - tail
+        length = float(np.hypot(*d))
+        if length >= 1.0:
+            normal = np.array([-d[1], d[0]]) / length
+            for k in (0, 1, -1, 2):
+                shifted = (tail + normal * k * self.spacing, tip + normal * k * self.spacing)
+                if not self._blocked(*shifted):
+                    tail, tip = shifted
+                    break
+        self.segments.append(((float(tail[0]), float(tail[1])), (float(tip[0]), float(tip[1]))))
+        return tail, tip
