@@ -290,13 +290,25 @@ def _fmt(x: float) -> str:
     return "0" if text in ("-0", "") else text
 
 
-def format_final(config: ScenarioConfig, final: dict[str, float]) -> str:
+def format_final(config: ScenarioConfig, final: dict[str, Any]) -> str:
     u = config.units
-    return (
+    line = (
         f"final pose at t = {_fmt(final['t'])} s: x = {_fmt(final['x'])} {u.length}, y = {_fmt(final['y'])} {u.length}, "
         f"heading = {_fmt(final['heading'])} {u.angle}; twist: vx = {_fmt(final['vx'])} {u.length}/s, "
         f"vy = {_fmt(final['vy'])} {u.length}/s, omega = {_fmt(final['omega'])} {u.angle}/s"
     )
+    if final.get("still", True):
+        return line
+    # "end" is where the run stopped, not where the robot came to rest: say so.
+    return f"{line}; still moving at {_fmt(final['speed'])} {u.length}/s"
+
+
+def _warn_outcomes(name: str, trajectory) -> None:
+    """A `sandbox: warning:` line on stderr for each goto that did not reach its target."""
+    from sandbox.expect import outcome_warnings
+
+    for line in outcome_warnings(trajectory):
+        print(f"sandbox: warning: {name}: {line}", file=sys.stderr)
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -331,10 +343,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         if out.exists() and not out.is_dir():
             raise OutputError(f"--out {_printable(str(out))}: is a file, not a folder")
     with _clean_warnings():
-        trajectory, results, written = _run_into(out, config, args)
+        trajectory, results, problems, written = _run_into(out, config, args)
 
     name = _printable(config.name)
     print(f"{name}: {format_final(config, final_state(trajectory))}")
+    _warn_outcomes(name, trajectory)
     failed = [r for r in results if not r.passed]
     if results and (failed or not args.quiet):
         print(format_table([(name, r) for r in results]))
@@ -343,7 +356,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         for path in written:
             print(f"wrote {_printable(str(path))}")
-    return EXIT_FAILED if failed else EXIT_OK
+    if problems:  # outputs kept: they show why the run ended where it did
+        print(ScenarioError(problems), file=sys.stderr)
+    return EXIT_FAILED if failed else EXIT_USAGE if problems else EXIT_OK
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
@@ -369,18 +384,19 @@ def _run_into(out: Path, config: ScenarioConfig, args: argparse.Namespace):
     """Simulate `config` and write its outputs into `out`, all together or not at all
     (`sandbox.atomic.run_folder`); return the trajectory, the results and the paths."""
     from sandbox.atomic import FolderInUse, run_folder
-    from sandbox.expect import evaluate_expectations, write_summary
+    from sandbox.expect import evaluate_expectations, expectation_problems, write_summary
 
     folder = None
     try:
         with run_folder(out, OUTPUT_PATTERNS) as folder:
             trajectory = _simulate_or_explain(config)
-            results = evaluate_expectations(trajectory)
+            results = evaluate_expectations(trajectory, past_end="skip")
+            problems = expectation_problems(trajectory)
             stage = folder.staging
             written = []
             trajectory.write_csv(stage / "trajectory.csv")  # atomic itself
             written.append(stage / "trajectory.csv")
-            written.append(write_summary(stage / "summary.json", trajectory, results))
+            written.append(write_summary(stage / "summary.json", trajectory, results, problems))
             if not args.no_video:
                 from sandbox import render
                 from sandbox.render.export import FfmpegError
@@ -406,7 +422,7 @@ def _run_into(out: Path, config: ScenarioConfig, args: argparse.Namespace):
         if folder is not None:
             where = folder.final_path(where)
         raise OutputError(f"cannot write {_printable(str(where))}: {err.strerror or err}") from None
-    return trajectory, results, [folder.final_path(p) for p in written]
+    return trajectory, results, problems, [folder.final_path(p) for p in written]
 
 
 def _simulate_or_explain(config: ScenarioConfig):
@@ -472,24 +488,29 @@ class _Checked:
     results: tuple[Any, ...]
     error: str | None
     invalid: str | None = None
+    warnings: tuple[str, ...] = ()
+    """How gotos failed to reach their targets (`sandbox.expect.outcome_warnings`)."""
 
 
 def _check_one(path: str) -> _Checked:
     """Load and run one scenario (in a worker process with --jobs)."""
-    from sandbox.expect import evaluate_expectations
+    from sandbox.expect import evaluate_expectations, expectation_problems, outcome_warnings
     from sandbox.testing import simulate
 
     config = load_scenario(path)
     try:
         trajectory = simulate(config)
-        results = tuple(evaluate_expectations(trajectory))
+        results = tuple(evaluate_expectations(trajectory, past_end="skip"))
     except ValueError as exc:
         return _Checked(path, config.name, (), None, str(_simulation_problem(config.source, exc)))
     except NonFiniteState as exc:  # a row of its own, like a crash, without the class name
         return _Checked(path, config.name, (), str(exc))
     except Exception as exc:  # a crash in one scenario is reported in its row, the rest still run
         return _Checked(path, config.name, (), f"{type(exc).__name__}: {exc}")
-    return _Checked(path, config.name, results, None)
+    # An [[expect]] after the run's end is bad input found by running: its own row, exit 2.
+    problems = expectation_problems(trajectory)
+    invalid = "; ".join(str(p) for p in problems) or None
+    return _Checked(path, config.name, results, None, invalid, tuple(outcome_warnings(trajectory)))
 
 
 def _worker_ignores_ctrl_c() -> None:
@@ -533,6 +554,9 @@ def _cmd_check(args: argparse.Namespace) -> int:
     files = scenario_files(args.paths)
     _load_all(files)  # every file validates before anything runs
     checked = _run_all(files, args.jobs)
+    for c in checked:
+        for line in c.warnings:
+            print(f"sandbox: warning: {_printable(c.name)}: {line}", file=sys.stderr)
 
     rows = [(_printable(c.name), r) for c in checked for r in c.results]
     if rows:
@@ -554,7 +578,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
     if args.update or args.update_all:
         n_updated = 0
         for c in checked:
-            chosen = [r for r in c.results if args.update_all or not r.passed]
+            chosen = [r for r in c.results if r.updatable and (args.update_all or not r.passed)]
             n = update_expectations(c.path, chosen) if chosen else 0
             if n:
                 print(f"updated {_printable(str(c.path))}: {_count(n, 'expected value')}")

@@ -46,6 +46,11 @@ MAX_SECONDS = 3600.0
 """The longest run, and any one command, in seconds: an hour of simulated time is far
 past any FTC match and keeps a typo (1e9) from a run that never ends."""
 
+SETTLE_LIMIT = 3.0
+"""s: the most a scenario's `settle` runs on after the end (see `sandbox.outcomes`). A
+braked robot stops in a fraction of a second; a floating one on a slick floor may coast
+on, and then the run ends here, still moving, and the CLI says so."""
+
 
 def whole_steps(seconds: float, hz: float) -> int:
     """The whole number of steps at `hz` nearest `seconds`, halves rounded up.
@@ -304,6 +309,11 @@ class Expectation:
     targets: tuple[tuple[str, float], ...] = ()
     position: float = 1.0 * INCH
     heading: float = math.radians(2.0)
+    reached: bool | None = None
+    """True: the gotos checked reached their targets; False: they did not (timed out or
+    were cut short); None: not checked. Which gotos: `command` (an index into the
+    commands), else every goto that ended by `at` (at "end": every goto of the timeline)."""
+    command: int | None = None
 
 
 @dataclass(frozen=True, slots=True)

@@ -4,6 +4,12 @@ Everything a person reads here (expected, measured, error, tolerance) is in the
 scenario's own units: lengths in `[units] length`, angles in `[units] angle`, speeds
 per second. Heading errors are wrapped to half a turn either way, so an expected
 heading of 0 matches a robot that spun a full turn.
+
+An `[[expect]]` at a time after the run's actual end is an error, not a reading of the
+last row: the loader refuses a time past the longest the run can last, and
+`expectation_problems` one past where it did end (a timeline whose gotos arrive early ends
+early). `reached` checks how gotos ended, from `Trajectory.outcomes`: one row per goto,
+its error the distance left to the target.
 """
 
 from __future__ import annotations
@@ -18,15 +24,19 @@ from typing import Any
 
 from kinematics.transforms import wrap_angle
 from sandbox.atomic import write_text_atomic
-from sandbox.config import ScenarioConfig, Units
-from sandbox.scenario import quantity_kind
+from sandbox.config import GotoCommand, ScenarioConfig, Units
+from sandbox.outcomes import CommandOutcome, is_still, speed
+from sandbox.scenario import Problem, ScenarioError, quantity_kind
 from sandbox.trajectory import Trajectory
 
 __all__ = [
     "ExpectationResult",
     "evaluate_expectations",
+    "expectation_problems",
     "final_state",
     "format_table",
+    "outcome_dict",
+    "outcome_warnings",
     "quantity_unit",
     "summary_dict",
     "to_file_units",
@@ -54,14 +64,30 @@ class ExpectationResult:
     tolerance: float
     unit: str
     passed: bool
+    command: int | None = None
+    """For `reached`: the goto's index in the commands."""
+    status: str = ""
+    """For `reached`: how the goto ended, as "timed out at 2.5 s"."""
 
     @property
     def label(self) -> str:
-        """What was checked, as "expect[0] x @ end"."""
+        """What was checked, as "expect[0] x @ end" or "expect[1] commands[2] reached @ end"."""
         when = "end" if self.at == "end" else f"{_num(float(self.at))} s"
-        return f"expect[{self.index}] {self.key} @ {when}"
+        what = self.key if self.command is None else f"commands[{self.command}] {self.key}"
+        return f"expect[{self.index}] {what} @ {when}"
+
+    @property
+    def updatable(self) -> bool:
+        """Whether `check --update` may write the measured value back: a measured number
+        is a golden value, `reached` a requirement."""
+        return self.key != "reached"
 
     def as_dict(self) -> dict[str, Any]:
+        if self.key == "reached":
+            return {"expect": self.index, "at": self.at, "t": self.time, "quantity": "reached",
+                    "command": self.command, "expected": bool(self.expected), "measured": bool(self.measured),
+                    "status": self.status, "unit": self.unit, "position_error": self.error,
+                    "tolerance": self.tolerance, "passed": self.passed}  # fmt: skip
         return {
             "expect": self.index,
             "at": self.at,
@@ -106,14 +132,54 @@ def _clean(value: float) -> float:
     return float(f"{value:.12g}")
 
 
-def evaluate_expectations(trajectory: Trajectory) -> list[ExpectationResult]:
-    """Check every `[[expect]]` of the trajectory's scenario; one result per quantity."""
+_AFTER_END = 1e-9
+"""s: an `at` this far past the last row is round-off in the file's number, not past the end."""
+
+
+def _past_end(at, end: float) -> bool:
+    return at != "end" and float(at) > end + _AFTER_END
+
+
+def expectation_problems(trajectory: Trajectory) -> list[Problem]:
+    """Every `[[expect]]` whose `at` lies after the run's actual end, as a problem naming it.
+
+    >>> from sandbox.scenario import load_scenario_text
+    >>> from sandbox.testing import simulate
+    >>> cfg = load_scenario_text("[[commands]]\\ngoto = { x = 0, y = 0, heading = 0 }\\n"
+    ...                          "[[expect]]\\nat = 4.5\\nx = 0", source="early.toml")
+    >>> print(expectation_problems(simulate(cfg))[0])
+    early.toml: expect[0].at: must be within the run, which ended at 0 s when its last command finished (a goto ends once it reaches its target); check at "end", or set a duration (got 4.5)
+    """
+    cfg: ScenarioConfig = trajectory.config
+    end = float(trajectory.t[-1])
+    return [
+        Problem(cfg.source, f"expect[{k}].at", f"must be within the run, which ended at {_num(end)} s when its last "
+                f'command finished (a goto ends once it reaches its target); check at "end", or set a duration '
+                f"(got {_num(float(ex.at))})")  # fmt: skip
+        for k, ex in enumerate(cfg.expect) if _past_end(ex.at, end)
+    ]
+
+
+def evaluate_expectations(trajectory: Trajectory, *, past_end: str = "raise") -> list[ExpectationResult]:
+    """Check every `[[expect]]` of the trajectory's scenario; one result per quantity (and
+    per goto `reached` checks).
+
+    A block whose `at` is after the run's end (see `expectation_problems`) raises a
+    `ScenarioError` naming every such block, or with ``past_end="skip"`` is left out, for a
+    caller that reports the problems itself and the rest as results.
+    """
     cfg: ScenarioConfig = trajectory.config
     units = cfg.units
     end = float(trajectory.t[-1])
+    if past_end == "raise" and expectation_problems(trajectory):
+        raise ScenarioError(expectation_problems(trajectory))
     results = []
     for index, ex in enumerate(cfg.expect):
+        if _past_end(ex.at, end):
+            continue
         time = end if ex.at == "end" else float(ex.at)
+        if ex.reached is not None:
+            results.extend(_reached_results(trajectory, index, ex, time))
         values = trajectory.sample(time)  # every expectable quantity, SI
         for key, expected_si in ex.targets:
             if key not in values:
@@ -141,19 +207,97 @@ def evaluate_expectations(trajectory: Trajectory) -> list[ExpectationResult]:
     return results
 
 
-def final_state(trajectory: Trajectory) -> dict[str, float]:
-    """t, x, y, heading, vx, vy, omega at the end of the run, in the scenario's units."""
-    end = float(trajectory.t[-1])
-    values = trajectory.sample(end)
-    units = trajectory.config.units
-    out = {"t": end}
-    for key in _POSE_KEYS:
-        out[key] = to_file_units(key, float(values[key]), units)
+def _reached_results(trajectory: Trajectory, index: int, ex, time: float) -> list[ExpectationResult]:
+    """One row per goto an `[[expect]]`'s `reached` checks (see `Expectation.reached`)."""
+    cfg, units = trajectory.config, trajectory.config.units
+    by_index = {o.index: o for o in trajectory.outcomes}
+    gotos = [k for k, c in enumerate(cfg.commands) if isinstance(c, GotoCommand)]
+    if ex.command is not None:
+        chosen = [ex.command]
+    elif ex.at == "end":
+        chosen = gotos
+    else:
+        chosen = [k for k in gotos if k in by_index and by_index[k].end <= time + _AFTER_END]
+    out = []
+    for k in chosen:
+        o = by_index.get(k)
+        command = cfg.commands[k]
+        reached = o is not None and o.reached and o.end <= time + _AFTER_END
+        if o is None:
+            status, error = f"never ran (the run ended at {_num(float(trajectory.t[-1]))} s)", math.nan
+        elif o.end > time + _AFTER_END:
+            status, error = f"still running at {_num(time)} s", math.nan
+        else:
+            status, error = f"{o.status} at {_num(o.end)} s", float(units.length_from_si(o.position_error))
+            status += f", {_num(float(units.angle_from_si(abs(o.heading_error))))} {units.angle} off in heading"
+        out.append(ExpectationResult(
+            index=index, at=ex.at, time=o.end if o is not None and o.end <= time else time, key="reached",
+            expected=float(ex.reached), measured=float(reached), error=error,
+            tolerance=_clean(float(units.length_from_si(command.position_tolerance))), unit=units.length,
+            passed=reached == ex.reached, command=k, status=status,
+        ))  # fmt: skip
+    if not chosen:
+        when = f"by {_num(time)} s" if ex.at != "end" else "in the timeline"
+        out.append(ExpectationResult(index, ex.at, time, "reached", float(ex.reached), math.nan, math.nan, math.nan,
+                                     units.length, False, None, f"no goto had ended {when}"))  # fmt: skip
     return out
 
 
-def summary_dict(trajectory: Trajectory, results: Sequence[ExpectationResult]) -> dict[str, Any]:
-    """What `summary.json` holds: scenario, units, final state, each expectation, verdict."""
+def final_state(trajectory: Trajectory) -> dict[str, Any]:
+    """t, x, y, heading, vx, vy, omega, speed (the linear one) at the end of the run, in
+    the scenario's units, and `still`: whether the robot had come to rest there
+    (`sandbox.outcomes.is_still`)."""
+    end = float(trajectory.t[-1])
+    values = trajectory.sample(end)
+    units = trajectory.config.units
+    out: dict[str, Any] = {"t": end}
+    for key in _POSE_KEYS:
+        out[key] = to_file_units(key, float(values[key]), units)
+    twist = (values["vx"], values["vy"], values["omega"])
+    out["speed"] = to_file_units("vx", speed(twist), units)
+    out["still"] = is_still(twist)
+    return out
+
+
+def outcome_dict(outcome: CommandOutcome, units: Units) -> dict[str, Any]:
+    """One command's outcome for `summary.json`, in the scenario's units (times in s)."""
+    out: dict[str, Any] = {"command": outcome.index, "kind": outcome.kind, "start": outcome.start,
+                           "end": outcome.end, "status": outcome.status}  # fmt: skip
+    if outcome.target is not None:
+        x, y, heading = outcome.target
+        out["target"] = {"x": float(units.length_from_si(x)), "y": float(units.length_from_si(y)),
+                         "heading": float(units.angle_from_si(heading))}  # fmt: skip
+        out["position_error"] = float(units.length_from_si(outcome.position_error))
+        out["heading_error"] = float(units.angle_from_si(outcome.heading_error))
+    return out
+
+
+def outcome_warnings(trajectory: Trajectory) -> list[str]:
+    """A line for each goto that did not reach its target, in the scenario's units.
+
+    The CLI prints each as ``sandbox: warning: NAME: LINE``.
+    """
+    units = trajectory.config.units
+    lines = []
+    for o in trajectory.outcomes:
+        if o.kind != "goto" or o.reached:
+            continue
+        x, y, heading = (float(units.length_from_si(o.target[0])), float(units.length_from_si(o.target[1])),
+                         float(units.angle_from_si(o.target[2])))  # fmt: skip
+        how = "timed out" if o.status == "timed out" else "was cut short by the end of the run"
+        lines.append(
+            f"commands[{o.index}]: goto (x = {_num(x)} {units.length}, y = {_num(y)} {units.length}, heading = "
+            f"{_num(heading)} {units.angle}) {how} at "
+            f"{_num(o.end)} s, {_num(float(units.length_from_si(o.position_error)))} {units.length} and "
+            f"{_num(float(units.angle_from_si(abs(o.heading_error))))} {units.angle} from its target"
+        )
+    return lines
+
+
+def summary_dict(trajectory: Trajectory, results: Sequence[ExpectationResult],
+                 problems: Sequence[Problem] = ()) -> dict[str, Any]:  # fmt: skip
+    """What `summary.json` holds: scenario, units, final state, how each command ended,
+    each expectation, the problems that kept an expectation from being checked, verdict."""
     cfg = trajectory.config
     u = cfg.units
     return {
@@ -168,16 +312,19 @@ def summary_dict(trajectory: Trajectory, results: Sequence[ExpectationResult]) -
             "rate": f"{u.angle}/s",
         },
         "final": final_state(trajectory),
+        "commands": [outcome_dict(o, u) for o in trajectory.outcomes],
         "expectations": [r.as_dict() for r in results],
-        "passed": all(r.passed for r in results),
+        "problems": [str(p) for p in problems],
+        "passed": all(r.passed for r in results) and not problems,
     }
 
 
-def write_summary(path: str | os.PathLike[str], trajectory: Trajectory, results: Sequence[ExpectationResult]) -> Path:
+def write_summary(path: str | os.PathLike[str], trajectory: Trajectory, results: Sequence[ExpectationResult],
+                  problems: Sequence[Problem] = ()) -> Path:  # fmt: skip
     """Write `summary.json` atomically; return its path."""
     import json
 
-    text = json.dumps(summary_dict(trajectory, results), indent=2, allow_nan=True) + "\n"
+    text = json.dumps(summary_dict(trajectory, results, problems), indent=2, allow_nan=True) + "\n"
     return write_text_atomic(path, text)
 
 
@@ -204,6 +351,11 @@ def format_table(rows: Iterable[tuple[str, ExpectationResult]], *, failures_only
     lines = []
     for scenario, r in rows:
         if failures_only and r.passed:
+            continue
+        if r.key == "reached":
+            lines.append((scenario, r.label, "reached" if r.expected else "not reached", r.status or "-",
+                          "-" if math.isnan(r.error) else f"{_num(r.error)} left (tol {_num(r.tolerance)}) {r.unit}",
+                          "pass" if r.passed else "FAIL"))  # fmt: skip
             continue
         error = _num(r.error)
         error = error if error.startswith("-") else "+" + error

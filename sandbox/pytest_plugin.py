@@ -110,7 +110,10 @@ class ScenarioItem(pytest.Item):
         except ScenarioError as err:
             raise ScenarioFailed(f"scenario does not validate:\n{err}") from None
         trajectory = simulate(config)
-        results = evaluate_expectations(trajectory)
+        try:
+            results = evaluate_expectations(trajectory)
+        except ScenarioError as err:  # an [[expect]] after the run's end
+            raise ScenarioFailed(f"an expectation cannot be checked:\n{err}") from None
         failed = [r for r in results if not r.passed]
         if failed:
             table = format_table([(config.name, r) for r in results])

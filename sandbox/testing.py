@@ -129,8 +129,12 @@ def assert_expectations(trajectory: Trajectory) -> None:
     """Assert every `[[expect]]` of the trajectory's scenario holds; the message is the table."""
     __tracebackhide__ = True
     from sandbox.expect import evaluate_expectations, format_table
+    from sandbox.scenario import ScenarioError
 
-    results = evaluate_expectations(trajectory)
+    try:
+        results = evaluate_expectations(trajectory)
+    except ScenarioError as err:  # an [[expect]] after the run's end
+        raise AssertionError(f'an expectation of "{trajectory.config.name}" cannot be checked:\n{err}') from None
     failed = [r for r in results if not r.passed]
     if failed:
         table = format_table([(trajectory.config.name, r) for r in results])

@@ -47,6 +47,7 @@ import numpy as np
 
 from sandbox.atomic import atomic_path, write_text_atomic
 from sandbox.config import WHEEL_NAMES, Obstacle, ScenarioConfig
+from sandbox.outcomes import CommandOutcome
 
 
 
@@ -138,8 +139,26 @@ def require_last_row_finite(config: ScenarioConfig, rows: Mapping[str, Sequence]
 
 @dataclass(frozen=True, slots=True, eq=False)
 class Trajectory:
-    """A run's rows (see the module's table); every number in it is finite
-    (`NonFiniteState` otherwise, naming the body and the time)."""
+    """One run, recorded: the rows in the module's table, every number finite
+    (`NonFiniteState` otherwise, naming the body and the time), plus what each command did.
+
+    One rule for units: the arrays and every accessor that returns numbers for code are SI
+    (m, rad, s, unwrapped headings); only what is written for a person is in the
+    scenario's units.
+
+    ==============================  ========================================================
+    SI                              `t`, `pose`, `twist`, ... (the fields), `sample(t)`,
+                                    `final`, `outcomes` (`sandbox.outcomes.CommandOutcome`)
+    the scenario's units            `columns()` (and so the CSV and JSON writers), with
+                                    `units()` naming them
+    ==============================  ========================================================
+
+    `sandbox.expect` turns SI values into the file's units for tables and `summary.json`
+    (`to_file_units`); `config.units.length_from_si` / `angle_from_si` do it by hand.
+
+    `outcomes` holds one entry per command that started, in timeline order (empty when no
+    timeline ran, or for a trajectory built by hand).
+    """
 
     config: ScenarioConfig
     t: np.ndarray
@@ -156,6 +175,7 @@ class Trajectory:
     points_camera: np.ndarray | None = None
     points_in_view: np.ndarray | None = None
     wheel_angles: np.ndarray | None = None
+    outcomes: tuple[CommandOutcome, ...] = ()
 
     def __post_init__(self) -> None:
         require_finite(self.config, self.t, {name: getattr(self, name) for name in (*_BODIES, "obstacle_poses")})

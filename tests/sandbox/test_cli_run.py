@@ -28,7 +28,7 @@ def test_run_writes_csv_and_summary_and_prints_the_final_pose(tmp_path, capsys):
     assert summary["units"]["length"] == "in" and summary["units"]["angle"] == "deg"
     assert summary["final"]["x"] == pytest.approx(24.0, abs=1e-9)
     assert summary["final"]["heading"] == pytest.approx(90.0, abs=1e-9)
-    assert set(summary["final"]) == {"t", "x", "y", "heading", "vx", "vy", "omega"}
+    assert set(summary["final"]) == {"t", "x", "y", "heading", "vx", "vy", "omega", "speed", "still"}
     by_key = {e["quantity"]: e for e in summary["expectations"]}
     assert by_key["p_robot_x"]["expected"] == -12.0
     assert by_key["p_robot_x"]["measured"] == pytest.approx(-12.0, abs=1e-9)

@@ -1,0 +1,89 @@
+"""How each `[[commands]]` entry of a run ended, and whether the robot was still at the end.
+
+A `CommandOutcome` is recorded for every command that started: a goto "reached" its target
+(within tolerance and settled) or "timed out"; a timed command is "done" when its time ran
+out; a command still running when the run stopped (a `duration` shorter than the
+timeline) is "cut short", and "running" in a look at a run still going. A goto's outcome
+holds its target in the field frame (resolved from the robot frame at the tick it started
+when the file gave `frame = "robot"`) and the error left when it ended.
+`Trajectory.outcomes` holds them in timeline order, SI like the rest of the trajectory;
+`summary.json`, the CLI's warnings and the renderer read them there.
+
+"Still" is a speed below `STILL_SPEED` and a turn rate below `STILL_RATE`: at that pace
+the robot drifts less than a millimetre in the next 0.4 s. A scenario's `settle = true`
+runs on at zero power after the end until the robot is still, for at most
+`SETTLE_LIMIT` seconds.
+
+>>> o = CommandOutcome(1, "goto", 2.0, 4.5, "timed out", (0.6096, 0.0, 0.0), 0.0762, 0.0)
+>>> o.reached, round(o.position_error / 0.0254, 6)
+(False, 3.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+from sandbox.config import SETTLE_LIMIT
+
+__all__ = ["STILL_RATE", "STILL_SPEED", "SETTLE_LIMIT", "CommandOutcome", "from_records", "is_still", "speed"]
+
+STILL_SPEED = 0.0025
+"""m/s (0.1 in/s): below this linear speed the robot counts as still."""
+
+STILL_RATE = math.radians(0.5)
+"""rad/s: below this turn rate the robot counts as still."""
+
+Status = Literal["reached", "timed out", "done", "cut short", "running"]
+
+
+@dataclass(frozen=True, slots=True)
+class CommandOutcome:
+    """How `commands[index]` ended. SI: times in s, the target a field pose (m, m, rad),
+    the errors in m and rad.
+
+    `start` and `end` are the times of the rows where it took over and handed over (or
+    the run's last row, when cut short). `target`, `position_error` (distance to the target)
+    and `heading_error` (target minus heading, wrapped to (-pi, pi]) are set for a goto
+    and None otherwise.
+    """
+
+    index: int
+    kind: Literal["power", "drive", "goto", "wait"]
+    start: float
+    end: float
+    status: Status
+    target: tuple[float, float, float] | None = None
+    position_error: float | None = None
+    heading_error: float | None = None
+
+    @property
+    def reached(self) -> bool:
+        """True for a goto that arrived within its tolerance before its timeout."""
+        return self.status == "reached"
+
+
+def from_records(records, commands, times) -> tuple[CommandOutcome, ...]:
+    """`CommandOutcome`s from `sandbox.control.Controller` records, whose ticks are row
+    indices of a trajectory with row times `times` (s)."""
+    out = []
+    for index, start, end, status, target, position_error, heading_error in records:
+        kind = type(commands[index]).__name__.removesuffix("Command").lower()
+        out.append(CommandOutcome(index, kind, float(times[start]), float(times[end]), status, target,
+                                  position_error, heading_error))  # fmt: skip
+    return tuple(out)
+
+
+def speed(twist) -> float:
+    """The linear speed of a body twist (vx, vy, omega), m/s."""
+    return math.hypot(twist[0], twist[1])
+
+
+def is_still(twist) -> bool:
+    """True when a body twist (vx, vy, omega), SI, is below `STILL_SPEED` and `STILL_RATE`.
+
+    >>> is_still((0.001, 0.0, 0.0)), is_still((0.0, 0.0, 0.05))
+    (True, False)
+    """
+    return speed(twist) < STILL_SPEED and abs(twist[2]) < STILL_RATE
