@@ -84,16 +84,24 @@ class Hud:
         self._twist_head = _first_fitting((f"twist xi (robot frame; {length}/s, {angle}/s)",
                                            f"twist xi ({length}/s, {angle}/s)"), hs, th, w)
         self._matrix_head = _first_fitting((f"field_from_robot  (T r->f; {length})", f"T r->f ({length})"), hs, th, w)
-        third = w // 3
-        widest_pose = max(draw.text_size(v, hs, th)[0] for v in (
+        widest = max(draw.text_size(v, hs, th)[0] for v in (
             fixed(-units.length_from_si(config.field.size), self.precision.length),
             fixed(-units.angle_from_si(4.0 * math.pi), self.precision.angle)))
-        long_names = draw.text_size("omega ", hs, th)[0] + widest_pose <= third - line_h // 2
-        pose_names = ("x", "y", "theta" if long_names else "th")
-        twist_names = ("vx", "vy", "omega" if long_names else "w")
-        right = [self._x + (i + 1) * third - line_h for i in range(3)]
-        self._pose_cols = tuple(Column(n, self._x + i * third, right[i]) for i, n in enumerate(pose_names))
-        self._twist_cols = tuple(Column(n, self._x + i * third, right[i]) for i, n in enumerate(twist_names))
+        space = draw.text_size("0", hs, th)[0]
+        for pose_names, twist_names in ((("x", "y", "theta"), ("vx", "vy", "omega")), (("x", "y", "th"),
+                                                                                       ("vx", "vy", "w"))):
+            # Each column as wide as its longest name, a space and the widest value, the
+            # panel's spare width shared out between them.
+            needs = [max(draw.text_size(a, hs, th)[0], draw.text_size(b, hs, th)[0]) + space + widest
+                     for a, b in zip(pose_names, twist_names)]
+            if sum(needs) + 2 * space <= w:
+                break
+        share = max(0, w - sum(needs)) // 3
+        lefts = [self._x + sum(needs[:i]) + i * share for i in range(3)]
+        rights = [left + need + (share - space if i < 2 else share) for i, (left, need) in
+                  enumerate(zip(lefts, needs))]
+        self._pose_cols = tuple(Column(n, a, b) for n, a, b in zip(pose_names, lefts, rights))
+        self._twist_cols = tuple(Column(n, a, b) for n, a, b in zip(twist_names, lefts, rights))
 
         # -- the wheel rows: name, power bar (and its value when there is room), speed bar, speed
         self._full_speed = max(config.robot.motor.free_speed, 1e-9)

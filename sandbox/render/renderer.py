@@ -32,6 +32,9 @@ from sandbox.trajectory import Trajectory
 TILE = 24 * INCH
 """An FTC foam mat tile is 24 in square."""
 
+TRAIL_CHUNK = 32
+"""Rows of trail baked into the background at a time (see `Renderer._trail_base`)."""
+
 MIN_TILE_PX = 4.0
 """Below this size (pixels) tiles are not drawn: the floor is one plain square."""
 
@@ -364,24 +367,29 @@ class Renderer:
             self._draw_obstacle(img, i, state.obstacle_poses[i])
 
     def _trail_base(self, row: int) -> np.ndarray:
-        """The background with the trail drawn through rows 0 .. `row`.
+        """The background with the trail drawn through the last whole chunk at or before `row`.
 
-        A long trail is the costliest thing in a frame, so it is drawn once, segment by
-        segment as the video advances; going back in time starts it afresh.
+        A long trail is the costliest thing in a frame, so it is drawn once, chunk by chunk
+        (`TRAIL_CHUNK` rows) as the video advances; going back in time starts it afresh. The
+        chunks always start at the same rows, so a frame is the same pixels whatever was
+        drawn before it (anti-aliased joints drawn twice would not be).
         """
-        if self._trail_canvas is None or row < self._trail_row:
+        done = row - row % TRAIL_CHUNK
+        if self._trail_canvas is None or done < self._trail_row:
             self._trail_canvas = self._background.copy()
             self._trail_row = 0
-        if row > self._trail_row:
-            path = self._trail_px[self._trail_row: row + 1]
+        while self._trail_row < done:
+            path = self._trail_px[self._trail_row: self._trail_row + TRAIL_CHUNK + 1]
             draw.polyline(self._trail_canvas[:, : self.layout.panel_x], path, style.TRAIL, self.sizes.line,
                           closed=False)
-            self._trail_row = row
+            self._trail_row += TRAIL_CHUNK
         return self._trail_canvas
 
     def _draw_trail_tip(self, img: np.ndarray, state: FrameState, centre_px: np.ndarray) -> None:
-        """The piece of trail from the last row to the robot's interpolated position."""
-        draw.segment(img, self._trail_px[state.row], centre_px, style.TRAIL, self.sizes.line)
+        """The trail from the last whole chunk to the robot's interpolated position."""
+        start = state.row - state.row % TRAIL_CHUNK
+        path = np.concatenate([self._trail_px[start: state.row + 1], centre_px[None, :]])
+        draw.polyline(img, path, style.TRAIL, self.sizes.line, closed=False)
 
     def _draw_odometry(self, img: np.ndarray, state: FrameState) -> None:
         image_from_estimate = self.layout.image_from_field @ _pose_matrix(*state.odometry)
@@ -413,7 +421,8 @@ class Renderer:
         self._arrow(img, to_fixed(robot), to_fixed(tip), style.ODOMETRY, sizes.line, 9.0 * sizes.k, casing=True)
         units, digits = self.trajectory.config.units, self._hud.precision.length
         ox, oy = units.length_from_si(np.asarray(odometry[:2], dtype=float))
-        lines = [(f"odometry ({number(ox, digits)}, {number(oy, digits)}) off the field", style.ODOMETRY)]
+        lines = [(f"odometry ({number(ox, digits)}, {number(oy, digits)})", style.ODOMETRY_TEXT),
+                 ("off the field", style.ODOMETRY_TEXT)]
         scale = sizes.label_scale
         size = draw.label_size([t for t, _ in lines], scale, sizes.text_thickness)
         # Beside the edge arrow but clear of the robot, which may well be at that edge too.
@@ -488,12 +497,12 @@ class Renderer:
 
     def _draw_twist(self, img: np.ndarray, state: FrameState, centre_px: np.ndarray) -> None:
         """The robot's velocity as an arrow from its centre, in the field: the twist's (vx, vy)
-        turned by the heading. The robot's top speed r * omega_free draws as long as the robot."""
+        turned by the heading. The top speed r * omega_free draws 1.6 robot lengths long."""
         robot = self.trajectory.config.robot
         top = max(robot.wheel_radius * robot.motor.free_speed, 1e-9)
         c, s = math.cos(float(state.pose[2])), math.sin(float(state.pose[2]))
         vx, vy = float(state.twist[0]), float(state.twist[1])
-        v_field = np.array([c * vx - s * vy, s * vx + c * vy]) / top * robot.length
+        v_field = np.array([c * vx - s * vy, s * vx + c * vy]) / top * (1.6 * robot.length)
         if float(np.hypot(*v_field)) * self.layout.pixels_per_metre < 3.0:
             return  # standing still (or nearly): no arrow
         tip = centre_px + to_fixed(v_field * np.array([1.0, -1.0]) * self.layout.pixels_per_metre)

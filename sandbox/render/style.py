@@ -52,7 +52,7 @@ FIELD_POINT_VECTOR = bgr(240, 225, 40)
 ROBOT_VECTOR = bgr(170, 110, 255)
 FORCE = bgr(80, 185, 255)
 SLIP = FORCE  # a ring of the force colour: this wheel's force is held at the traction cap
-TWIST = bgr(0, 225, 255)
+TWIST = bgr(120, 255, 200)  # mint: the farthest from every other colour here
 TRAIL = bgr(45, 45, 55)  # pen on the floor
 ODOMETRY = bgr(255, 80, 220)
 CAMERA = bgr(255, 235, 170)  # a beam of warm light
@@ -90,7 +90,8 @@ class Sizes:
 
     @property
     def line(self) -> int:
-        return max(1, int(round(2 * self.k)))
+        # Never a single pixel: a 1 px arrow vanishes on a projector.
+        return max(2, int(round(2 * self.k)))
 
     @property
     def thin(self) -> int:
