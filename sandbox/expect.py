@@ -197,7 +197,8 @@ def evaluate_expectations(trajectory: Trajectory, *, past_end: str = "raise") ->
                     time=min(time, end),
                     key=key,
                     expected=_clean(to_file_units(key, expected_si, units)),
-                    measured=to_file_units(key, measured_si, units),
+                    # An angle reads wrapped to (-180, 180], as everywhere a person reads one.
+                    measured=to_file_units(key, wrap_angle(measured_si) if kind == "angle" else measured_si, units),
                     error=to_file_units(key, error_si, units),
                     tolerance=_clean(to_file_units(key, tol_si, units)),
                     unit=quantity_unit(key, units),
@@ -244,7 +245,7 @@ def _reached_results(trajectory: Trajectory, index: int, ex, time: float) -> lis
 
 
 def final_state(trajectory: Trajectory) -> dict[str, Any]:
-    """t, x, y, heading, vx, vy, omega, speed (the linear one) at the end of the run, in
+    """t, x, y, heading (wrapped to (-180, 180] deg), vx, vy, omega, speed (the linear one) at the end of the run, in
     the scenario's units, and `still`: whether the robot had come to rest there
     (`sandbox.outcomes.is_still`)."""
     end = float(trajectory.t[-1])
@@ -252,7 +253,8 @@ def final_state(trajectory: Trajectory) -> dict[str, Any]:
     units = trajectory.config.units
     out: dict[str, Any] = {"t": end}
     for key in _POSE_KEYS:
-        out[key] = to_file_units(key, float(values[key]), units)
+        value = float(values[key])
+        out[key] = to_file_units(key, wrap_angle(value) if key == "heading" else value, units)  # read as (-180, 180]
     twist = (values["vx"], values["vy"], values["omega"])
     out["speed"] = to_file_units("vx", speed(twist), units)
     out["still"] = is_still(twist)

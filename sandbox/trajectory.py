@@ -45,6 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from kinematics.transforms import wrap_angle
 from sandbox.atomic import atomic_path, write_text_atomic
 from sandbox.config import WHEEL_NAMES, Obstacle, ScenarioConfig
 from sandbox.outcomes import CommandOutcome
@@ -255,11 +256,13 @@ class Trajectory:
     def columns(self) -> dict[str, np.ndarray]:
         """Every column as written to CSV/JSON, in the scenario's units (`config.units`).
 
-        Lengths in the length unit, headings (unwrapped) in the angle unit, speeds per
-        second, wheel speeds in angle units per second, powers in [-1, 1], forces in N,
-        slip and in-view flags as bool, contacts as int. Order: t, x, y, heading, vx, vy,
-        omega, w_lf, w_lb, w_rb, w_rf, `<point>_robot_x/_y` per point, then power_*, force_*,
-        slip_*, odo_x, odo_y, odo_heading, enc_* (encoder angles, angle units), contacts,
+        Lengths in the length unit, headings in the angle unit wrapped to (-180, 180] deg
+        (or (-pi, pi] rad), as everything a person reads, speeds per second, wheel speeds
+        in angle units per second, powers in [-1, 1], forces in N, slip and in-view flags
+        as bool, contacts as int. Order: t, x, y, heading, vx, vy, omega, w_lf, w_lb, w_rb,
+        w_rf, `<point>_robot_x/_y` per point, then power_*, force_*, slip_*, odo_x, odo_y,
+        odo_heading, heading_unwrapped and odo_heading_unwrapped (continuous, for plots and
+        counting turns), enc_* (encoder angles, angle units), contacts,
         `<point>_camera_x/_y/_in_view` (with a camera) and `<obstacle>_x/_y/_heading` per
         obstacle (named by its `name`, else obstacle<k>).
         """
@@ -269,7 +272,7 @@ class Trajectory:
             "t": self.t,
             "x": length(self.pose[:, 0]),
             "y": length(self.pose[:, 1]),
-            "heading": angle(self.pose[:, 2]),
+            "heading": angle(wrap_angle(self.pose[:, 2])),
             "vx": length(self.twist[:, 0]),
             "vy": length(self.twist[:, 1]),
             "omega": angle(self.twist[:, 2]),
@@ -287,7 +290,11 @@ class Trajectory:
             cols[f"slip_{wheel}"] = self.slip[:, i]
         cols["odo_x"] = length(self.odometry[:, 0])
         cols["odo_y"] = length(self.odometry[:, 1])
-        cols["odo_heading"] = angle(self.odometry[:, 2])
+        cols["odo_heading"] = angle(wrap_angle(self.odometry[:, 2]))
+        # What people read is wrapped to (-180, 180]; the continuous angle, for plotting and
+        # for counting turns, has its own column.
+        cols["heading_unwrapped"] = angle(self.pose[:, 2])
+        cols["odo_heading_unwrapped"] = angle(self.odometry[:, 2])
         if self.wheel_angles is not None:
             for i, wheel in enumerate(WHEEL_NAMES):
                 cols[f"enc_{wheel}"] = angle(self.wheel_angles[:, i])
@@ -301,7 +308,8 @@ class Trajectory:
         # Nothing movable: convert the one row there is and keep it a broadcast (see
         # `obstacle_poses`), rather than thousands of constant columns of N rows each.
         rows = poses[:1] if poses.strides[0] == 0 else poses
-        poses = np.broadcast_to(np.stack([length(rows[..., 0]), length(rows[..., 1]), angle(rows[..., 2])], -1),
+        poses = np.broadcast_to(np.stack([length(rows[..., 0]), length(rows[..., 1]), angle(wrap_angle(rows[..., 2]))],
+                                         -1),
                                 poses.shape)
         for k, name in enumerate(self._obstacle_names()):
             if {f"{name}_x", f"{name}_y", f"{name}_heading"} & cols.keys():

@@ -58,7 +58,7 @@ def test_csv_in_inches_and_degrees_reads_back_exactly(tmp_path):
     assert np.array_equal(table["q_robot_x"], trajectory.points_robot[:, 1, 0] / INCH)
     assert np.array_equal(table["force_lf"], trajectory.wheel_forces[:, 0])
     assert set(table["slip_lf"]) <= {0.0, 1.0}
-    # The heading is unwrapped and in degrees: it starts at 30.
+    # The heading is in degrees (wrapped to (-180, 180], which 30 already is): it starts at 30.
     assert table["heading"][0] == pytest.approx(30.0)
     assert table["p_robot_x"][0] == pytest.approx(np.linalg.norm([-48 - 0.1 / INCH, 24 + 0.2 / INCH]) * math.cos(
         math.atan2(24 + 0.2 / INCH, -48 - 0.1 / INCH) - math.radians(30)))

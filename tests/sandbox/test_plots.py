@@ -51,3 +51,23 @@ def test_plot_of_a_folder_without_a_trajectory_is_a_clear_error(tmp_path, capsys
     (tmp_path / "trajectory.csv").write_text("t,x,y,heading\n0,1,2,oops\n")
     with pytest.raises(ValueError, match="every cell must be a number"):
         read_columns(tmp_path / "trajectory.csv")
+
+
+def test_people_read_the_heading_wrapped_and_the_csv_keeps_the_unwrapped_one(tmp_path, capsys):
+    # square-goto turns +90 deg at each of three corners: it ends near 270 deg unwrapped,
+    # which a person reads as -90.
+    out = tmp_path / "sq"
+    assert main(["run", "square-goto", "--out", str(out), "--no-video", "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    columns = read_columns(out / "trajectory.csv")
+    unwrapped, heading = columns["heading_unwrapped"], columns["heading"]
+    assert 260 < unwrapped[-1] < 280
+    assert np.all((heading > -180) & (heading <= 180))
+    # The same angle: they differ by whole turns only.
+    np.testing.assert_allclose(np.mod(unwrapped - heading + 1e-9, 360.0), 0.0, atol=1e-6)
+    assert heading[-1] == pytest.approx(unwrapped[-1] - 360.0, abs=1e-9)
+    assert f"heading = {heading[-1]:.3f} deg" in printed
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["final"]["heading"] == pytest.approx(heading[-1], abs=1e-9)
+    measured = [e["measured"] for e in summary["expectations"] if e["quantity"] == "heading"]
+    assert measured == [pytest.approx(heading[-1], abs=1e-9)]
