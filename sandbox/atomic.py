@@ -37,8 +37,9 @@ _UMASK = _read_umask()
 
 
 @contextlib.contextmanager
-def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
-    """Yield a temporary path to write; on success rename it to `final`.
+def atomic_path(final: str | os.PathLike[str], mode: int | None = None) -> Iterator[Path]:
+    """Yield a temporary path to write; on success rename it to `final` (with permission
+    bits `mode`, or those open() would give).
 
     The temporary name keeps `final`'s suffix, so tools that pick a format from the
     extension (ffmpeg, OpenCV) still do the right thing.
@@ -75,7 +76,7 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
         # mkstemp makes the file private (0600); outputs are ordinary files for a person
         # or a web server to read, so give them the mode open() would have.
         if tmp.exists():
-            os.chmod(tmp, 0o666 & ~_umask())
+            os.chmod(tmp, 0o666 & ~_umask() if mode is None else mode)
         try:
             os.replace(tmp, final)
         except OSError as err:
@@ -117,9 +118,9 @@ def _about(err: OSError, final: Path) -> OSError:
     return type(err)(err.errno, err.strerror, str(final))
 
 
-def write_text_atomic(final: str | os.PathLike[str], text: str) -> Path:
+def write_text_atomic(final: str | os.PathLike[str], text: str, mode: int | None = None) -> Path:
     """Write `text` to `final` through a temporary file; return the final path."""
-    with atomic_path(final) as tmp:
+    with atomic_path(final, mode) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(final)
 

@@ -558,6 +558,9 @@ def _cmd_check(args: argparse.Namespace) -> int:
         for line in c.warnings:
             print(f"sandbox: warning: {_printable(c.name)}: {line}", file=sys.stderr)
 
+    updates, problems = [], []
+    if args.update or args.update_all:
+        checked, updates, problems = _update(checked, args.update_all)
     rows = [(_printable(c.name), r) for c in checked for r in c.results]
     if rows:
         print(format_table(rows))
@@ -576,21 +579,41 @@ def _cmd_check(args: argparse.Namespace) -> int:
         + (f", {_count(n_err, 'scenario')} crashed" if n_err else "")
     )
     if args.update or args.update_all:
-        n_updated = 0
-        for c in checked:
-            chosen = [r for r in c.results if r.updatable and (args.update_all or not r.passed)]
-            n = update_expectations(c.path, chosen) if chosen else 0
-            if n:
-                print(f"updated {_printable(str(c.path))}: {_count(n, 'expected value')}")
-            n_updated += n
+        for path, n in updates:
+            print(f"updated {_printable(str(path))}: {_count(n, 'expected value')}")
         scope = "--update-all: every measured value" if args.update_all else "--update: failed expectations only"
-        print(f"updated {_count(n_updated, 'expected value')} in total ({scope})")
-        n_fail = 0  # the failures were just written over
+        print(f"updated {_count(sum(n for _, n in updates), 'expected value')} in total ({scope})")
+    if problems:  # a file --update could not write: bad input, like the loader's
+        raise ScenarioError(problems)
     # A failed expectation or a crash is 1; bad input found only by the physics is 2,
     # like bad input the loader finds; the first of those in that order wins.
     if n_fail or n_err:
         return EXIT_FAILED
     return EXIT_USAGE if n_invalid else EXIT_OK
+
+
+def _update(checked: Sequence[_Checked], every: bool) -> tuple[list[_Checked], list[tuple[str, int]], list[Problem]]:
+    """Write the measured values into the files (`--update`: the failed ones; `--update-all`:
+    all); each scenario's results as the file now has them, the counts written, the problems."""
+    from sandbox.scenario.files import written_value
+
+    out, updates, problems = [], [], []
+    for c in checked:
+        chosen = [r for r in c.results if r.updatable and (every or not r.passed)]
+        try:
+            n = update_expectations(c.path, chosen) if chosen else 0
+        except ScenarioError as err:
+            problems.extend(err.problems)
+            out.append(c)
+            continue
+        updates += [(c.path, n)] if n else []
+        # The table then shows what the file now expects, measured against it.
+        as_written = {id(r): written_value(r) for r in chosen}
+        results = tuple(r if id(r) not in as_written else replace(
+            r, expected=as_written[id(r)], error=r.expected + r.error - as_written[id(r)],
+            passed=abs(r.expected + r.error - as_written[id(r)]) <= r.tolerance) for r in c.results)  # fmt: skip
+        out.append(replace(c, results=results))
+    return out, updates, problems
 
 
 def _status(c: _Checked) -> str:
@@ -618,7 +641,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             continue
         print(
             f"ok  {_printable(str(path))}: {_printable(config.name)}, {_count(len(config.commands), 'command')}, up to {_fmt(config.end_time)} s, "
-            f"{_count(sum(len(e.targets) for e in config.expect), 'expectation')}"
+            f"{_count(len(config.expect), '[[expect]] block')} ({_count(sum(len(e.targets) for e in config.expect), 'value')})"
         )
     if problems:
         raise ScenarioError(problems)

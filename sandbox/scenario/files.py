@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import difflib
+import math
 import os
 import re
+import stat
 import tomllib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -126,34 +128,55 @@ def scenario_files(paths: Sequence[str]) -> list[Path]:
     return unique
 
 
-def _rounded(value: float) -> float | int:
-    # 4 decimals: well below any sensible tolerance in in/ft/m/cm/mm and deg/rad.
-    v = round(float(value), 4)
-    return int(v) if v.is_integer() else v
+def written_value(result: Any) -> float | int:
+    """What `check --update` writes for a result: the measured value (an angle as the expected
+    one plus the wrapped error) in the fewest decimals, 4 at least, that keep it within a tenth
+    of its own tolerance, so it passes after the update.
+
+    >>> from types import SimpleNamespace
+    >>> written_value(SimpleNamespace(expected=1.0, error=0.123456789, tolerance=1e-5))
+    1.123457
+    """
+    measured = result.expected + result.error
+    for places in range(4, 17):
+        value = round(measured, places)
+        if abs(value - measured) <= result.tolerance / 10:
+            break
+    return int(value) if value.is_integer() and abs(value) < 2**53 else value
 
 
 def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) -> int:
-    """Write the measured values of `results` into a file's [[expect]] blocks, keeping
-    everything else as written (the caller picks which results: `check --update` passes
-    the failed ones, `--update-all` every one).
+    """Write the measured values of `results` (`written_value`) into a file's [[expect]]
+    blocks, keeping everything else as written: comments, layout, line endings, the file's
+    permissions, a symbolic link (the file it names is rewritten). The caller picks which
+    results: `check --update` passes the failed ones, `--update-all` every one.
 
-    Angles are written as the expected value plus the wrapped error, so a golden heading
-    stays near the number the file had rather than jumping by whole turns. Returns how
-    many values changed (0: the file is untouched).
+    Returns how many values changed (0: the file is untouched). Raises `ScenarioError`, the
+    file untouched, for a read-only file, one that cannot be written or a measured value
+    that is not a finite number.
     """
     import tomlkit
 
     from sandbox.atomic import write_text_atomic
 
-    path = Path(path)
-    text = path.read_text(encoding="utf-8")
-    doc = tomlkit.parse(text)
+    shown, target = str(path), Path(os.path.realpath(path))
+    try:
+        mode = stat.S_IMODE(target.stat().st_mode)
+        text = target.read_bytes().decode("utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise ScenarioError(Problem(shown, "", f"cannot be read ({getattr(err, 'strerror', None) or err})")) from None
+    if not mode & 0o222:
+        raise ScenarioError(Problem(shown, "", "is read-only: left as it is (make it writable to update it)"))
+    doc = tomlkit.parse(text.replace("\r\n", "\n"))
     blocks = doc["expect"]
     changed = 0
     for r in results:
+        if not math.isfinite(r.expected + r.error):
+            raise ScenarioError(Problem(shown, f"expect[{r.index}].{r.key}", f"measured {r.expected + r.error}, not a "
+                                        "number to write: the file is left as it is"))  # fmt: skip
         block = blocks[r.index]
         old = block.get(r.key)
-        value = _rounded(r.expected + r.error)
+        value = written_value(r)
         if old is not None and not isinstance(old, bool) and old == value:
             continue  # leave the file's own spelling of the number (24.0, 2.5e1) alone
         new = tomlkit.item(value)
@@ -164,5 +187,9 @@ def update_expectations(path: str | os.PathLike[str], results: Sequence[Any]) ->
         block[r.key] = new
         changed += 1
     if changed:
-        write_text_atomic(path, tomlkit.dumps(doc))
+        out = tomlkit.dumps(doc)
+        try:
+            write_text_atomic(target, out.replace("\n", "\r\n") if "\r\n" in text else out, mode=mode)
+        except OSError as err:
+            raise ScenarioError(Problem(shown, "", f"cannot be written ({err.strerror or err})")) from None
     return changed

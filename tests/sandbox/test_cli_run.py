@@ -125,7 +125,7 @@ def test_ctrl_c_exits_130_with_one_line_and_no_output(tmp_path, monkeypatch, cap
 
 def test_validate(tmp_path, capsys):
     assert main(["validate", LECTURE]) == 0
-    assert capsys.readouterr().out.startswith(f"ok  {LECTURE}: lecture-combined, 1 command, up to 1 s, 5 expectations")
+    assert capsys.readouterr().out.startswith(f"ok  {LECTURE}: lecture-combined, 1 command, up to 1 s, 1 [[expect]] block (5 values)")
     bad = tmp_path / "bad.toml"
     bad.write_text("[robot\n")
     assert main(["validate", LECTURE, str(bad)]) == 2
