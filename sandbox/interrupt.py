@@ -34,10 +34,13 @@ RETRY_SECONDS = 0.01
 def _swallowing(frame: FrameType | None) -> bool:
     """Whether an exception raised in `frame` would be lost: inside a callback C code made
     (pymunk's cffi callbacks, such as the one `Body.each_arbiter` calls for every contact)
-    or a finalizer, where Python prints the exception and carries on."""
+    or a finalizer (`__del__`, or the `freebody`/`shapefree`/`spacefree` pymunk hands to
+    `ffi.gc`, which the garbage collector runs at any moment), where Python prints the
+    exception and carries on."""
     while frame is not None:
         code = frame.f_code
-        if code.co_name == "__del__" or (code.co_name.startswith("ext_cp") and "pymunk" in code.co_filename):
+        pymunk = "pymunk" in code.co_filename
+        if code.co_name == "__del__" or (pymunk and (code.co_name.startswith("ext_cp") or "free" in code.co_name)):
             return True
         frame = frame.f_back
     return False

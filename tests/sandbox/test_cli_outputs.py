@@ -75,6 +75,6 @@ def test_validate_and_check_escape_control_characters_too(tmp_path, capsys):
     path = tmp_path / "ctrl\x07.toml"
     path.write_text('name = "a\\u001b[31mb"\n[[commands]]\nwait = 0.1\n', encoding="utf-8")
     assert main(["validate", str(path)]) == 0
-    assert capsys.readouterr().out == f"ok  {tmp_path}/ctrl\\x07.toml: a\\x1b[31mb, 1 command, up to 0.1 s, 0 expectations\n"
+    assert capsys.readouterr().out == f"ok  {tmp_path}/ctrl\\x07.toml: a\\x1b[31mb, 1 command, up to 0.1 s, 0 [[expect]] blocks (0 values)\n"
     assert main(["check", str(path)]) == 0
     assert capsys.readouterr().out.splitlines()[1].split() == ["a\\x1b[31mb", "ran;", "no", "[[expect]]", "blocks"]
