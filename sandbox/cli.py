@@ -330,7 +330,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         except ScenarioError as err:
             problems.extend(err.problems)
     try:
-        config = load_scenario(args.scenario or DEFAULT_SCENARIO, overrides or None)
+        config = load_scenario(DEFAULT_SCENARIO if args.scenario is None else args.scenario, overrides or None)
     except ScenarioError as err:
         raise ScenarioError(list(err.problems) + problems) from None
     if problems:

@@ -15,7 +15,7 @@ from typing import Any
 from sandbox.assets import scenarios_dir
 from sandbox.scenario.convert import parse_scenario
 from sandbox.scenario.overrides import apply_overrides
-from sandbox.scenario.problems import Problem, ScenarioError
+from sandbox.scenario.problems import Problem, ScenarioError, show
 
 DEFAULT_SCENARIO = "default"
 """The bundled demo `sandbox run` plays with no arguments (`assets/scenarios/default.toml`)."""
@@ -29,20 +29,46 @@ def bundled_scenarios() -> dict[str, Path]:
     return {p.stem: p for p in sorted(folder.glob("*.toml"))}
 
 
+MAX_FILE_BYTES = 10_000_000
+"""A scenario file is text a person writes: past 10 MB it is something else, and is not read."""
+
+
+def not_a_file(path: Path) -> str | None:
+    """Why an existing `path` is no scenario file to read (a folder, a named pipe, a device),
+    found without opening it, so a FIFO never blocks; None for a regular file or no file."""
+    try:
+        mode = path.stat().st_mode
+    except OSError:
+        return None
+    if stat.S_ISREG(mode):
+        size = path.stat().st_size
+        return f"is {size / 1e6:.0f} MB; a scenario file is at most {MAX_FILE_BYTES // 1_000_000} MB" if size > MAX_FILE_BYTES else None
+    kinds = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a named pipe (FIFO)"), (stat.S_ISSOCK, "a socket"),
+             (stat.S_ISCHR, "a device"), (stat.S_ISBLK, "a device"))  # fmt: skip
+    return f"is {next((what for test, what in kinds if test(mode)), 'not a regular file')}, not a scenario file"
+
+
+def _empty(name: str) -> None:
+    if not name.strip():
+        raise ScenarioError(Problem("SCENARIO", "", f"must name a scenario file or a bundled scenario (got {show(name)})"))
+
+
 def resolve_scenario(path_or_name: str | os.PathLike[str]) -> tuple[Path, str]:
     """The file to read and the name to show in errors, for a path or a bundled name."""
-    path = Path(path_or_name)
-    if path.is_file():
-        return path, str(path_or_name)
-    bundled = bundled_scenarios()
     name = str(path_or_name)
+    _empty(name)
+    path = Path(path_or_name)
+    why = not_a_file(path)
+    if path.is_file() and why is None:
+        return path, name
+    bundled = bundled_scenarios()
     stem = name[:-5] if name.endswith(".toml") else name
-    if os.sep not in name and "/" not in name and stem in bundled:
+    if os.sep not in name and "/" not in name and stem in bundled and not path.exists():
         return bundled[stem], bundled[stem].name
+    if why is not None:
+        raise ScenarioError(Problem(name, "", why))
     close = difflib.get_close_matches(stem, list(bundled), n=1, cutoff=0.6)
     hint = f'; did you mean the bundled "{close[0]}"?' if close else ""
-    if path.is_dir():
-        raise ScenarioError(Problem(name, "", "is a folder, not a scenario file"))
     raise ScenarioError(Problem(name, "", f"no such file or bundled scenario{hint} (see `sandbox list`)"))
 
 
@@ -58,10 +84,15 @@ def _toml_problem(source: str, err: tomllib.TOMLDecodeError) -> Problem:
 
 
 def parse_toml(text: str, source: str) -> dict[str, Any]:
+    if text.startswith("\ufeff"):
+        raise ScenarioError(Problem(source, "line 1, column 1", "invalid TOML: the file starts with a byte order mark "
+                                    "(BOM); save it as UTF-8 without one"))  # fmt: skip
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(_toml_problem(source, err)) from None
+    except RecursionError:
+        raise ScenarioError(Problem(source, "", "invalid TOML: arrays or tables nested too deeply to read")) from None
 
 
 def read_scenario_data(path_or_name: str | os.PathLike[str]) -> tuple[dict[str, Any], str, Path]:
@@ -103,8 +134,12 @@ def scenario_files(paths: Sequence[str]) -> list[Path]:
     files: list[Path] = []
     problems = []
     for text in paths:
+        _empty(text)
         path = Path(text)
-        if path.is_dir():
+        why = not_a_file(path)
+        if why is not None and not path.is_dir():
+            problems.append(Problem(text, "", why))
+        elif path.is_dir():
             found = sorted(path.rglob("*.toml"))
             if not found:
                 problems.append(Problem(text, "", "folder holds no .toml scenario files"))
