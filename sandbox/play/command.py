@@ -5,11 +5,13 @@ from __future__ import annotations
 import argparse
 import asyncio
 import logging
+import signal
 import sys
 import webbrowser
 from pathlib import Path
 from typing import Any
 
+from sandbox.interrupt import SIGNALS, Terminated
 from sandbox.play.live import TELEOP, LiveRun
 from sandbox.play.server import LOOPBACK, PlayServer
 from sandbox.scenario import DEFAULT_SCENARIO, Problem, ScenarioError, load_scenario, read_scenario_data
@@ -54,21 +56,36 @@ def play(args: argparse.Namespace) -> int:
         print(f"sandbox play: warning: listening on {args.host}, not only this computer: anyone who can reach it "
               "and has the URL (with its token) can drive the run", file=sys.stderr)
     try:
-        asyncio.run(_serve(server, args.host, args.port, not args.no_browser))
+        signum = asyncio.run(_serve(server, args.host, args.port, not args.no_browser))
     except OSError as err:
         print(f"sandbox play: cannot listen on {args.host}:{args.port} ({err.strerror or err}); "
               "pick another --port", file=sys.stderr)
         return 2
-    return 0
+    # Stopped cleanly by a signal: leave the way every command does (one line, 130 or 143).
+    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
-async def _serve(server: PlayServer, host: str, port: int, open_browser: bool) -> None:
-    url = await server.start(host, port)
-    print(f"sandbox play: {server.run.scenario.name} is live at {url}", flush=True)
-    print(f"sandbox play: saves go to {server.out_root}/; Ctrl-C stops the server", flush=True)
-    if open_browser:
-        await asyncio.get_running_loop().run_in_executor(None, webbrowser.open, url)
+async def _serve(server: PlayServer, host: str, port: int, open_browser: bool) -> int:
+    """Serve until Ctrl-C or SIGTERM; return the signal's number.
+
+    The signals only set an event while the server runs, so the shutdown (saves in flight
+    finish, connections close) happens in order instead of wherever the signal landed."""
+    loop = asyncio.get_running_loop()
+    stop = asyncio.Event()
+    caught: list[int] = []
+    previous = {signum: signal.getsignal(signum) for signum in SIGNALS}
+    for signum in SIGNALS:
+        loop.add_signal_handler(signum, lambda signum=signum: (caught.append(signum), stop.set()))
     try:
-        await asyncio.Event().wait()
+        url = await server.start(host, port)
+        print(f"sandbox play: {server.run.scenario.name} is live at {url}", flush=True)
+        print(f"sandbox play: saves go to {server.out_root}/; Ctrl-C stops the server", flush=True)
+        if open_browser:
+            await loop.run_in_executor(None, webbrowser.open, url)
+        await stop.wait()
     finally:
+        for signum in SIGNALS:
+            loop.remove_signal_handler(signum)
+            signal.signal(signum, previous[signum])
         await server.stop()
+    return caught[0]

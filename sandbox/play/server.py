@@ -190,7 +190,7 @@ class PlayServer:
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         sock.bind((host, port))
         port = sock.getsockname()[1]
-        await web.SockSite(self._runner, sock).start()
+        await web.SockSite(self._runner, sock, shutdown_timeout=2.0).start()
         names = LOOPBACK if host in LOOPBACK else (host,)
         self._hosts = {f"[{h}]:{port}" if ":" in h else f"{h}:{port}" for h in names}
         self._any_host = host in ("0.0.0.0", "::")
@@ -201,6 +201,9 @@ class PlayServer:
         return self.url
 
     async def stop(self) -> None:
+        """Stop the loop, let a save in flight finish, close every connection."""
+        if self._saving is not None:
+            await asyncio.wait([self._saving])
         if self._task is not None:
             self._task.cancel()
             try:
@@ -482,13 +485,17 @@ class PlayServer:
             clock.note(now, run.ticks)
             stale = run.rows != self._shown_rows
             shows_input = stale and run.applied_seq >= self._input_waiting > 0
-            if self._dirty or shows_input or (stale and now >= next_frame):
-                if any(c.ready for c in self.clients):
-                    self._broadcast(now)
-                    next_frame = max(next_frame + period, now - period)
-                    if shows_input:
-                        self._input_waiting = 0
-            wake = [t for t in (clock.next_due(run.ticks), next_frame if stale else None) if t is not None]
+            ready = any(c.ready for c in self.clients)
+            if ready and (self._dirty or shows_input or (stale and now >= next_frame)):
+                self._broadcast(now)
+                next_frame = max(next_frame + period, now - period)
+                ready = any(c.ready for c in self.clients)
+                if shows_input:
+                    self._input_waiting = 0
+            # Sleep until the next tick, or the next frame if a client can take one; an
+            # acknowledgement, a message or a new client wakes the loop earlier (`_poke`).
+            frame_due = next_frame if stale and ready else None
+            wake = [t for t in (clock.next_due(run.ticks), frame_due) if t is not None]
             timeout = max(0.0, min(wake) - time.monotonic()) if wake else 1.0
             self._wake.clear()
             try:
