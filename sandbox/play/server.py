@@ -183,14 +183,14 @@ class PlayServer:
     async def start(self, host: str = "127.0.0.1", port: int = 0) -> str:
         """Listen on host:port (0: any free port) and start the run loop; return the URL."""
         self._wake = asyncio.Event()
-        self._runner = web.AppRunner(self.app(), handle_signals=False, access_log=None)
+        self._runner = web.AppRunner(self.app(), handle_signals=False, access_log=None, shutdown_timeout=2.0)
         await self._runner.setup()
         family = socket.AF_INET6 if ":" in host else socket.AF_INET
         sock = socket.socket(family, socket.SOCK_STREAM)
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         sock.bind((host, port))
         port = sock.getsockname()[1]
-        await web.SockSite(self._runner, sock, shutdown_timeout=2.0).start()
+        await web.SockSite(self._runner, sock).start()
         names = LOOPBACK if host in LOOPBACK else (host,)
         self._hosts = {f"[{h}]:{port}" if ":" in h else f"{h}:{port}" for h in names}
         self._any_host = host in ("0.0.0.0", "::")
