@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from sandbox.config import WHEEL_NAMES, ScenarioConfig
+from sandbox.config import WHEEL_NAMES, DriveCommand, GotoCommand, ScenarioConfig
 from sandbox.render import draw, style
 from sandbox.render.hud import Precision, fixed, point_lines, readout
 from sandbox.render.sampling import FrameState
@@ -54,6 +54,9 @@ class Hud:
     Numbers are right-aligned at fixed pixel columns (the font is proportional, so padding
     with spaces would not line them up), each with the decimals its unit calls for.
 
+    With `named_commands` (the trajectory says which command ran when) a row under the time
+    names the running command.
+
     Attributes
     ----------
     sections : tuple of str
@@ -61,7 +64,7 @@ class Hud:
     """
 
     def __init__(self, config: ScenarioConfig, panel_x: int, width: int, height: int, sizes: Sizes,
-                 layers: frozenset[str] = frozenset()) -> None:
+                 layers: frozenset[str] = frozenset(), named_commands: bool = False) -> None:
         self._config = config
         self._sizes = sizes
         self.precision = Precision.for_units(config.units)
@@ -142,19 +145,20 @@ class Hud:
         # -- stack the sections: the fixed ones, then the optional ones while they fit
         title_h = draw.text_size("Ag", sizes.title_scale, th + 1)[1]
         heights = {
-            "title": title_h + step // 2 + gap, "time": step, "pose": 2 * step + gap, "twist": 2 * step + gap,
+            "title": title_h + step // 2 + gap, "time": step, "command": step if named_commands else 0, "pose": 2 * step + gap, "twist": 2 * step + gap,
             "wheels": step + 4 * step + gap, "matrix": 4 * step + gap,
             "points": 2 * step + gap if config.points else 0,
             "legend": legend_rows * step if self._legend else 0,
         }
-        room = height - 2 * margin - sum(heights[k] for k in ("title", "time", "pose", "twist", "wheels"))
+        room = height - 2 * margin - sum(heights[k] for k in ("title", "time", "command", "pose", "twist", "wheels"))
         chosen = set()
         for name in OPTIONAL:
             if heights[name] and heights[name] <= room:
                 chosen.add(name)
                 room -= heights[name]
-        self.sections = tuple(k for k in ("title", "time", "pose", "twist", "wheels", "matrix", "points", "legend")
-                              if k in chosen or k not in OPTIONAL)
+        order = ("title", "time", "command", "pose", "twist", "wheels", "matrix", "points", "legend")
+        self.sections = tuple(k for k in order if (k in chosen or k not in OPTIONAL) and (k != "command" or
+                                                                                            heights[k]))
         y = margin
         self._y: dict[str, int] = {}
         for name in self.sections:
@@ -191,6 +195,9 @@ class Hud:
             entries.append((style.FORCE, "wheel force; ring: slipping"))
         if "trail" in layers:
             entries.append((style.TRAIL, "path so far"))
+            if any(isinstance(c, GotoCommand) or isinstance(c, DriveCommand) and c.frame == "field"
+                   for c in config.commands):
+                entries.append((style.COMMAND, "goto target, asked direction"))
         if "odometry" in layers:
             entries.append((style.ODOMETRY, "odometry estimate"))
         if "camera" in layers and config.robot.camera is not None:
@@ -258,9 +265,15 @@ class Hud:
 
     # ------------------------------------------------------------------ dynamic
     def dynamic(self, img: np.ndarray, state: FrameState, field_from_robot: np.ndarray,
-                points_field: np.ndarray, points_robot: np.ndarray, powers: np.ndarray | None = None) -> None:
+                points_field: np.ndarray, points_robot: np.ndarray, powers: np.ndarray | None = None,
+                command: str | None = None) -> None:
         units = self._config.units
         self._text(img, f"t = {state.t:6.2f} s", self._x, self._baseline("time", 0))
+        if "command" in self.sections:
+            text = command if command is not None else "no command running"
+            while not _fits(text, self._scale, self._sizes.text_thickness, self._w) and len(text) > 4:
+                text = text[:-4] + "..."
+            self._text(img, text, self._x, self._baseline("command", 0), style.TEXT if command else style.TEXT_DIM)
         values = readout(units, state.pose, state.twist, state.wheel_speeds, field_from_robot)
         for cols, section, texts in ((self._pose_cols, "pose", values.pose), (self._twist_cols, "twist", values.twist)):
             for col, text in zip(cols, texts):

@@ -19,6 +19,7 @@ from kinematics import Pose
 from kinematics.transforms import apply_homogeneous
 from sandbox.config import INCH, LAYERS, Obstacle
 from sandbox.render import draw, style
+from sandbox.render.commands import CommandDrawing, CommandTimeline
 from sandbox.render.hud import number
 from sandbox.render.panel import Hud
 from sandbox.render.labels import LabelPlacer, around_point, beside_tip
@@ -114,7 +115,10 @@ class Renderer:
         self._points_field = np.array([(p.x, p.y) for p in config.points], dtype=float).reshape(-1, 2)
         self._points_px = to_fixed(self.layout.to_pixels(self._points_field))
         self._trail_px = to_fixed(self.layout.to_pixels(self._sampler.poses[:, :2]))
-        self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes, self.layers)
+        self._timeline = CommandTimeline(config.commands, trajectory.outcomes)
+        self._commands = CommandDrawing(self._timeline, self.layout, self.sizes, config.robot.length)
+        self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes, self.layers,
+                        named_commands=bool(trajectory.outcomes))
         # The field axes' labels and arrows are in the background; each frame's labels avoid them.
         self._static_segments: list[tuple[float, float, float, float]] = []
         self._field_axes_labels: list[LabelRequest] = []
@@ -213,6 +217,9 @@ class Renderer:
             self._marks.add("robot", robot_px[sketch.chassis] / ONE, self.sizes.line)
             for i in range(4):
                 self._marks.add("robot", robot_px[sketch.wheels][4 * i: 4 * i + 4] / ONE)
+        if "trail" in layers:
+            self._commands.frame(canvas, state.t, state.pose, centre_px,
+                                 lambda img, a, b, colour, th, head: self._arrow(img, a, b, colour, th, head, casing=True))
         if "robot" in layers:
             self._draw_twist(canvas, state, centre_px)
         if "forces" in layers:
@@ -233,7 +240,9 @@ class Renderer:
             self._draw_camera_axes(canvas, robot_px, placer, requests)
         self._draw_labels(canvas, placer, requests)
         if "hud" in layers:
-            self._hud.dynamic(out, state, field_from_robot, self._points_field, points_robot, state.powers)
+            running = self._timeline.running(state.t)
+            command = None if running is None else self._timeline.describe(running, self.trajectory.config.units)
+            self._hud.dynamic(out, state, field_from_robot, self._points_field, points_robot, state.powers, command)
         return out
 
     # ------------------------------------------------------------- background
@@ -251,6 +260,9 @@ class Renderer:
         if "points" in self.layers:
             for p_px in self._points_px[MAX_LABELLED_POINTS:]:
                 draw.circle(square, p_px, 5.0 * self.sizes.k, style.POINT, -1)
+        if "trail" in self.layers:
+            start = self.trajectory.config.robot.start
+            self._commands.background(square, to_fixed(self.layout.to_pixels([(start.x, start.y)]))[0])
         if "axes" in self.layers:
             self._draw_field_axes(square)
         if "hud" in self.layers:

@@ -120,7 +120,8 @@ def test_each_meaning_has_its_own_colour():
     meanings = {"x axis": style.AXIS_X, "y axis": style.AXIS_Y, "t": style.FIELD_VECTOR,
                 "f_p": style.FIELD_POINT_VECTOR, "r_p": style.ROBOT_VECTOR, "force": style.FORCE,
                 "twist": style.TWIST, "trail": style.TRAIL, "odometry": style.ODOMETRY, "camera": style.CAMERA,
-                "game element": style.ELEMENT, "robot": style.CHASSIS, "front": style.FRONT}
+                "game element": style.ELEMENT, "robot": style.CHASSIS, "front": style.FRONT,
+                "what the program asks": style.COMMAND}
     names = list(meanings)
     for i, a in enumerate(names):
         for b in names[i + 1:]:
@@ -151,3 +152,49 @@ def test_marks_answer_whether_a_box_covers_a_polygon():
     assert marks.covered((70, 70, 100, 100)) == 0
     assert marks.covered((45, 45, 55, 55)) > 0
     assert marks.covered((55, 0, 100, 42)) > 0  # a box over the top-right corner
+
+
+def _square_goto_with_outcomes(runs):
+    """square-goto's run with the outcomes its four gotos and final wait had (times by hand
+    from its plots: the corners are reached at about 1.1, 2.5, 3.9 and 5.2 s)."""
+    from dataclasses import replace
+
+    from sandbox.outcomes import CommandOutcome
+
+    trajectory = runs["square-goto"]
+    ends = [0.0, 1.1, 2.5, 3.9, 5.2, float(trajectory.t[-1])]
+    outcomes = tuple(CommandOutcome(k, "goto" if k < 4 else "wait", ends[k], ends[k + 1],
+                                    "reached" if k < 4 else "done") for k in range(5))
+    return replace(trajectory, outcomes=outcomes)
+
+
+def test_the_running_command_is_named_in_the_panel(runs, monkeypatch):
+    drawn = []
+
+    def recording(img, text, *args):
+        drawn.append(text)
+        return PUT_TEXT(img, text, *args)
+
+    monkeypatch.setattr(cv2, "putText", recording)
+    for width in WIDTHS:
+        renderer = Renderer(_square_goto_with_outcomes(runs), width=width)
+        assert "command" in renderer._hud.sections
+        drawn.clear()
+        renderer.frame_at(2.78)  # driving to the third corner, (-12, 12) in, facing 180 deg
+        assert "goto 3/5 (-12, 12, 180 deg)" in drawn
+        drawn.clear()
+        renderer.frame_at(5.4)
+        assert "wait 5/5" in drawn
+    # Without outcomes nothing says which command runs, so the row is not there.
+    assert "command" not in Renderer(runs["square-goto"], width=640)._hud.sections
+
+
+def test_the_timeline_says_which_command_runs_when():
+    from sandbox.config import GotoCommand, WaitCommand
+    from sandbox.outcomes import CommandOutcome
+    from sandbox.render.commands import CommandTimeline
+
+    timeline = CommandTimeline((GotoCommand(0.5, 0.0, 0.0), WaitCommand(1.0)),
+                               (CommandOutcome(0, "goto", 0.0, 1.2, "reached"), CommandOutcome(1, "wait", 1.2, 2.2, "done")))
+    assert [timeline.running(t) for t in (0.0, 1.19, 1.2, 2.2, 2.3)] == [0, 0, 1, 1, None]
+    assert timeline.running(-0.1) is None

@@ -1,0 +1,135 @@
+"""What the program asks for, drawn beside what the robot does: goto targets as markers
+(the waypoints joined in order), the running command named in the HUD ("goto 2/3 (24, 24,
+90 deg)"), and for field-centric driving the commanded direction in the field.
+
+Which command runs when comes from the trajectory's `outcomes` (each command's start and
+end time), so a trajectory built by hand, without them, just shows no command.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from kinematics.transforms import wrap_angle
+from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, Units
+from sandbox.outcomes import CommandOutcome
+from sandbox.render import draw, style
+from sandbox.render.hud import number
+from sandbox.render.layout import SHIFT, FrameLayout, to_fixed
+from sandbox.render.style import Sizes
+
+
+def to_int(fixed_point: np.ndarray) -> np.ndarray:
+    return np.rint(fixed_point).astype(np.int32)
+
+
+class CommandTimeline:
+    """The commands of one run and when each ran.
+
+    Parameters
+    ----------
+    commands : sequence of Command
+        The scenario's `[[commands]]`, in order.
+    outcomes : sequence of CommandOutcome
+        One per command that started (`Trajectory.outcomes`), in timeline order.
+    """
+
+    __slots__ = ("commands", "_starts", "_outcomes")
+
+    def __init__(self, commands: Sequence[Command], outcomes: Sequence[CommandOutcome]) -> None:
+        self.commands = tuple(commands)
+        self._outcomes = sorted(outcomes, key=lambda o: o.start)
+        self._starts = [o.start for o in self._outcomes]
+
+    def running(self, t: float) -> int | None:
+        """Index of the command running at `t` seconds, or None (before, between or after)."""
+        k = bisect.bisect_right(self._starts, t) - 1
+        if k < 0:
+            return None
+        o = self._outcomes[k]
+        # The last command holds its end row too; any other hands over at its end.
+        last = k == len(self._outcomes) - 1
+        return o.index if (t < o.end or (last and t <= o.end)) else None
+
+    def describe(self, index: int, units: Units) -> str:
+        """The HUD's line for a command: 'goto 2/3 (24, 24, 90 deg)', 'power 1/2 (1, 1, 1, 1)'."""
+        command = self.commands[index]
+        head = f"{type(command).__name__.removesuffix('Command').lower()} {index + 1}/{len(self.commands)}"
+        digits = 1 if units.length in ("in", "cm") else (0 if units.length == "mm" else 2)
+        if isinstance(command, GotoCommand):
+            x, y = units.length_from_si(np.array([command.x, command.y]))
+            heading = units.angle_from_si(wrap_angle(command.heading))
+            return f"{head} ({number(x, digits)}, {number(y, digits)}, {number(heading, 1)} {units.angle})"
+        if isinstance(command, PowerCommand):
+            return f"{head} ({', '.join(number(p, 2) for p in command.powers)})"
+        if isinstance(command, DriveCommand):
+            return f"{head} {command.frame} ({number(command.forward, 2)}, {number(command.strafe, 2)}, " \
+                   f"{number(command.turn, 2)})"
+        return head
+
+    def targets(self) -> list[tuple[int, GotoCommand]]:
+        return [(k, c) for k, c in enumerate(self.commands) if isinstance(c, GotoCommand)]
+
+
+class CommandDrawing:
+    """Draws the targets (once, into the background) and, each frame, the running one
+    ringed and a field-centric drive's commanded direction."""
+
+    __slots__ = ("_timeline", "_layout", "_sizes", "_targets_px", "_radius", "_robot_px")
+
+    def __init__(self, timeline: CommandTimeline, layout: FrameLayout, sizes: Sizes, robot_length: float) -> None:
+        self._timeline, self._layout, self._sizes = timeline, layout, sizes
+        self._robot_px = layout.metres_to_pixels(robot_length)
+        self._radius = max(6.0, 0.18 * self._robot_px)
+        self._targets_px = {k: to_fixed(self._marker(c)) for k, c in timeline.targets()}
+
+    def _marker(self, goto: GotoCommand) -> np.ndarray:
+        """Pixels of a target: its centre, and the end of a tick along its heading reaching
+        out past the ring (the image's y runs down, so the tick's y flips)."""
+        centre = self._layout.to_pixels([(goto.x, goto.y)])[0]
+        reach = 2.0 * self._radius
+        return np.array([centre, centre + reach * np.array([math.cos(goto.heading), -math.sin(goto.heading)])])
+
+    def background(self, img: np.ndarray, start_px: np.ndarray) -> None:
+        """Every goto target as a ring with a heading tick, joined in order from the start."""
+        sizes = self._sizes
+        previous, gap = start_px, 0.0
+        ring = self._radius * (1 << SHIFT)
+        for centre, _ in self._targets_px.values():
+            # From ring to ring (not through the centres, where the heading ticks are).
+            d = (centre - previous).astype(float)
+            length = float(np.hypot(*d))
+            if length > gap + ring:
+                u = d / length
+                draw.segment(img, to_int(previous + u * gap), to_int(centre - u * ring), style.COMMAND, sizes.thin)
+            previous, gap = centre, ring
+        for centre, tick in self._targets_px.values():
+            draw.circle(img, centre, self._radius, style.ARROW_CASING, sizes.line + 2)
+            draw.circle(img, centre, self._radius, style.COMMAND, sizes.line)
+            draw.segment(img, centre, tick, style.COMMAND, sizes.line)
+
+    def frame(self, img: np.ndarray, t: float, pose: np.ndarray, centre_px: np.ndarray, arrow) -> None:
+        """The running command's marks: its target ringed again, wider; or for a drive in the
+        field frame, the commanded direction as an arrow from the robot. `arrow(img, tail,
+        tip, colour, thickness, head)` draws an arrow the renderer's way."""
+        index = self._timeline.running(t)
+        if index is None:
+            return
+        command = self._timeline.commands[index]
+        sizes = self._sizes
+        if index in self._targets_px:
+            centre = self._targets_px[index][0]
+            draw.circle(img, centre, 1.6 * self._radius, style.COMMAND, sizes.line)
+        elif isinstance(command, DriveCommand) and command.frame == "field":
+            ask = np.array([command.forward, command.strafe], dtype=float)
+            size = float(np.hypot(*ask))
+            if size < 1e-6:
+                return
+            # Longer than the robot at full stick, so it shows beyond the chassis.
+            length = self._robot_px * (0.7 + 0.9 * min(size, 1.0))
+            tip = centre_px + to_fixed(ask / size * length * np.array([1.0, -1.0]))
+            arrow(img, centre_px, tip, style.COMMAND, sizes.line, 9.0 * sizes.k + 2.0)
