@@ -49,6 +49,7 @@ from sandbox.control import Controller
 from sandbox.physics.encoders import WheelEncoders
 from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain, physics_substeps
 from sandbox.physics.world import build_world
+from sandbox.scenario.checks import check_config
 from sandbox.trajectory import Trajectory, obstacle_poses, require_last_row_finite
 
 
@@ -84,6 +85,9 @@ class Simulation:
             raise ValueError(
                 f"{config.source}: the run would last {config.end_time:g} s; at most {MAX_SECONDS:g} s"
             )
+        # A config built in Python meets the physical bounds and checks of a file's robot,
+        # field and rates too, so no degenerate body reaches pymunk (a loaded one has already).
+        check_config(config, physics_only=True)
         self.substeps = physics_substeps(config.robot, requested_hz, wheel_inertia)
         self.physics_hz = requested_hz * self.substeps
         """The rate pymunk and the wheel model step at: `sim.physics_hz`, split `substeps` times

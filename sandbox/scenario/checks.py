@@ -213,10 +213,16 @@ def expect_at_problem(when: Any, end: float) -> str | None:
     return None
 
 
-def check_config(cfg: ScenarioConfig) -> None:
-    """ValueError listing every cross-field problem of a config built in Python."""
-    found = config_problems(cfg)
-    if found:
-        raise ValueError("\n".join(f"{cfg.source}: {path_text(loc)}: {message}" for loc, message, _ in found))
+def check_config(cfg: ScenarioConfig, physics_only: bool = False) -> None:
+    """Raise `ScenarioError` (a ValueError) listing everything wrong with a config built in
+    Python: it is checked as the file it would be, in metres and radians, so one set of
+    bounds and checks holds for files and notebooks alike. `physics_only` checks the robot,
+    the field, the rates and the run's work, what the physics needs (the `Simulation` does
+    that much; the Python API clips powers and lets a goto aim past a wall)."""
+    from sandbox.scenario.convert import parse_scenario, to_document
 
-
+    doc = to_document(cfg)
+    if physics_only:
+        doc = {k: doc[k] for k in ("units", "sim", "field", "robot")}
+        doc["duration"] = min(cfg.end_time, MAX_SECONDS) or 1.0  # the run's length, for the work budget
+    parse_scenario(doc, cfg.source, default_name=cfg.name)

@@ -143,6 +143,47 @@ def _given(table: BaseModel, key: str, default: Any) -> Any:
     return getattr(table, key) if key in table.model_fields_set else default
 
 
+def _keys(obj: Any, model: type[BaseModel], **rename: str) -> dict[str, Any]:
+    """The plain values (numbers, words) of config `obj` under `model`'s keys."""
+    out = {}
+    for key in model.model_fields:
+        value = getattr(obj, rename.get(key, key), None)
+        if value is not None and not isinstance(value, (tuple, list, Pose)) and not hasattr(value, "__dataclass_fields__"):
+            out[key] = value
+    return out
+
+
+def to_document(cfg: c.ScenarioConfig) -> dict[str, Any]:
+    """`cfg` as a scenario document in metres and radians, so a config built in Python meets
+    the very bounds and checks a file does (`sandbox.scenario.checks.check_config`)."""
+    r = cfg.robot
+    kinds = {"box": m.Box, "circle": m.Circle, "polygon": m.Polygon}
+    obstacles = [{**_keys(o, kinds.get(o.shape, m.Box), friction="floor_friction"), "shape": o.shape,
+                  **({"points": [list(p) for p in o.points]} if o.shape == "polygon" else {})} for o in cfg.field.obstacles]
+
+    def command(x: Any) -> dict[str, Any]:
+        if isinstance(x, c.GotoCommand):
+            return {"goto": _keys(x, m.GotoAction, timeout="-", tolerance="-"), "timeout": x.timeout,
+                    "tolerance": {"position": x.position_tolerance, "heading": x.heading_tolerance}}
+        if isinstance(x, c.DriveCommand):
+            return {"drive": _keys(x, m.DriveAction, duration="-", frame="-"), "duration": x.duration, "frame": x.frame}
+        if isinstance(x, c.PowerCommand):
+            return {"power": list(x.powers), "duration": x.duration}
+        return {"wait": getattr(x, "duration", None)} if isinstance(x, c.WaitCommand) else {"not a command": repr(x)}
+
+    doc = {
+        **_keys(cfg, m.Scenario), "units": {"length": "m", "angle": "rad"}, "sim": _keys(cfg.sim, m.Sim),
+        "field": {**_keys(cfg.field, m.FieldTable), "obstacles": obstacles}, "points": [_keys(p, m.Point) for p in cfg.points],
+        "robot": {**_keys(r, m.Robot), "motor": _keys(r.motor, m.Motor),
+                  "start": {"x": r.start.x, "y": r.start.y, "heading": r.start.theta},
+                  **({"camera": _keys(r.camera, m.Camera)} if r.camera is not None else {})},
+        "commands": [command(x) for x in cfg.commands],
+        "render": {**_keys(cfg.render, m.Render), "layers": list(cfg.render.layers), "snapshots": list(cfg.render.snapshots)},
+        "expect": [{"at": e.at, **dict(e.targets), "tolerance": {"position": e.position, "heading": e.heading}} for e in cfg.expect],
+    }  # fmt: skip
+    return {k: v for k, v in doc.items() if k != "source"}
+
+
 # ----------------------------------------------------------------------------- the whole way
 
 _LISTS = {("field", "obstacles"): "field.obstacles", ("points",): "points", ("commands",): "commands", ("expect",): "expect"}
