@@ -20,7 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from dataclasses import field as dc_field
 from types import MappingProxyType
-from typing import Literal
+from typing import Any, Literal
 
 from kinematics import WHEEL_NAMES, Pose  # noqa: F401 - WHEEL_NAMES re-exported: lf, lb, rb, rf
 
@@ -177,6 +177,40 @@ class CameraConfig:
 
 
 @dataclass(frozen=True, slots=True)
+class ImuConfig:
+    """The robot's IMU: yaw zeroed at the start, like the FTC SDK's, wrapped to (-pi, pi].
+
+    The heading reads the true heading change, plus `drift` * t, plus Gaussian noise of
+    standard deviation `noise` per reading; the rate reads the true yaw rate plus `drift`.
+    """
+
+    noise: float = 0.0
+    """Standard deviation of each heading reading's error, rad."""
+    drift: float = 0.0
+    """Constant gyro drift, rad/s: added to the rate, and its integral to the heading."""
+
+
+@dataclass(frozen=True, slots=True)
+class OdometryPod:
+    """A tracking (dead) wheel: mounted at (x, y) in the robot frame, rolling along `heading`.
+
+    It measures the chassis motion at its mount along its direction (it never slips) and
+    counts whole ticks of its own wheel (`cpr` per revolution; 0 reads the exact wheel
+    angle in radians), with optional Gaussian noise per reading. Defaults: goBILDA's
+    odometry pod (32 mm wheel, 2000 counts per revolution).
+    """
+
+    name: str
+    x: float = 0.0
+    y: float = 0.0
+    heading: float = 0.0
+    wheel_radius: float = 0.016
+    cpr: float = 2000.0
+    noise: float = 0.0
+    """Standard deviation of each reading's error, m along the wheel's rolling direction."""
+
+
+@dataclass(frozen=True, slots=True)
 class RobotConfig:
     """A mecanum robot: chassis, wheel geometry, traction and motors.
 
@@ -207,6 +241,8 @@ class RobotConfig:
     motor: MotorConfig = dc_field(default_factory=MotorConfig)
     start: Pose = dc_field(default_factory=lambda: Pose(0.0, 0.0, 0.0))
     camera: CameraConfig | None = None
+    imu: ImuConfig = dc_field(default_factory=ImuConfig)
+    odometry_pods: tuple[OdometryPod, ...] = ()
 
     @property
     def wheel_positions(self) -> tuple[tuple[float, float], ...]:
@@ -268,6 +304,46 @@ class WaitCommand:
 Command = PowerCommand | DriveCommand | GotoCommand | WaitCommand
 
 
+PROGRAM_SECONDS = 30.0
+"""How long a program runs when the scenario gives no `duration`: FTC's autonomous period."""
+
+TICK_TIMEOUT = 2.0
+"""Seconds of wall time one control tick of a user's program may take before the run stops
+(an endless `while` loop that never yields, say)."""
+
+
+@dataclass(frozen=True, slots=True)
+class ProgramConfig:
+    """Which program drives the robot: a Python file, or a bundled program by name.
+
+    Exactly one of `file` (a path; the scenario loader resolves it against the scenario
+    file's folder) and `bundled` (a name `sandbox list` shows). `class_name` picks the class
+    when the file defines more than one program; `params` are passed to its constructor as
+    keyword arguments. See `sandbox.programs`.
+    """
+
+    file: str | None = None
+    bundled: str | None = None
+    class_name: str | None = None
+    params: Mapping[str, Any] = dc_field(default_factory=lambda: MappingProxyType({}))
+    tick_timeout: float = TICK_TIMEOUT
+    """Wall-time seconds one control tick may take; over it, the run stops with an error."""
+
+
+@dataclass(frozen=True, slots=True)
+class GamepadEvent:
+    """One `[[gamepad]]` entry: from time `at` on, pad `pad` (1 or 2) reads `values`.
+
+    `values` are (field, value) pairs of `sandbox.programs.gamepad.GamepadState` fields; the
+    fields an entry does not name keep their previous values. The program sees the entry
+    from control tick `whole_steps(at, control_hz)` on.
+    """
+
+    at: float
+    pad: int = 1
+    values: tuple[tuple[str, float | bool], ...] = ()
+
+
 @dataclass(frozen=True, slots=True)
 class SimConfig:
     """Fixed-step rates. Physics and control tick at different rates; both fixed."""
@@ -318,14 +394,16 @@ class Expectation:
 
 @dataclass(frozen=True, slots=True)
 class ScenarioConfig:
-    """One run: field, robot, tracked points, command timeline, rendering, expectations."""
+    """One run: field, robot, tracked points, program (or command timeline), gamepad input,
+    rendering, expectations."""
 
     name: str = "untitled"
     description: str = ""
     source: str = "<memory>"
     """Where the scenario came from (a path, or "<memory>"), for error messages and reports."""
     duration: float | None = None
-    """Seconds to simulate; None runs to the end of the command timeline."""
+    """Seconds to simulate; None runs to the end of the command timeline, or runs a program
+    until it finishes (a linear program's `run` returns) or for `PROGRAM_SECONDS`."""
     seed: int = 0
     units: Units = dc_field(default_factory=Units)
     sim: SimConfig = dc_field(default_factory=SimConfig)
@@ -333,6 +411,9 @@ class ScenarioConfig:
     robot: RobotConfig = dc_field(default_factory=RobotConfig)
     points: tuple[TrackedPoint, ...] = ()
     commands: tuple[Command, ...] = ()
+    program: ProgramConfig | None = None
+    """A user's (or bundled) program; None runs the `commands` timeline (the built-in program)."""
+    gamepad: tuple[GamepadEvent, ...] = ()
     render: RenderConfig = dc_field(default_factory=RenderConfig)
     expect: tuple[Expectation, ...] = ()
 
@@ -346,4 +427,6 @@ class ScenarioConfig:
         """The longest the run can last: `duration`, or the whole timeline. With no
         `duration` the simulation stops when the last command finishes, which may be
         earlier when a goto reaches its tolerance."""
-        return self.timeline_end if self.duration is None else float(self.duration)
+        if self.duration is not None:
+            return float(self.duration)
+        return PROGRAM_SECONDS if self.program is not None else self.timeline_end

@@ -117,6 +117,11 @@ class Controller:
         return self._index >= len(self.commands)
 
     @property
+    def index(self) -> int:
+        """The index of the command in charge, -1 after the timeline."""
+        return -1 if self._index >= len(self.commands) else self._index
+
+    @property
     def current(self) -> Command | None:
         """The command in charge, or None after the timeline."""
         return None if self.finished else self.commands[self._index]

@@ -28,25 +28,44 @@ tick's tracked points go into the robot (and camera) frame through
 are the last physics step's, and slip is set if the traction cap bound on any physics
 step since the previous row.
 
+Programs. What sets the powers each control tick is the run's program: the `[[commands]]`
+timeline (`sandbox.control.Controller`, the built-in program) unless the scenario names a
+`[program]` or `Simulation(config, program=...)` is given one (see `sandbox.programs`).
+A user's program reads sensors, refreshed before each tick: the encoders as above, in
+ticks; the IMU (`sandbox.physics.imu`); the tracking wheels (`sandbox.physics.pods`,
+rolled every physics step); the gamepads, from the scenario's `[[gamepad]]` timeline
+or `set_gamepad`. Each row records what the program read and set, and its telemetry.
+A program that raises, or runs past its tick's wall-time limit, stops the run at that
+tick: the row is recorded with the motors stopped, and `step()` / `run()` raise
+`sandbox.programs.ProgramError` (from `run()` with the trajectory so far attached).
+
 Same config, same arrays, bit for bit: the step is fixed, the order of every operation is
-fixed, and the only randomness (encoder noise, when asked for) comes from a generator
-seeded with the scenario's `seed`.
+fixed, and the only randomness comes from generators seeded with the scenario's `seed`:
+the drive encoders' noise from ``default_rng(seed)`` (as it always has), the IMU's, the
+pods' and the program's `robot.random` each from its own stream, ``default_rng((seed, k))``
+for k = 1, 2, 3, so a program drawing numbers does not change what its sensors read.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+from pathlib import Path
 
 import numpy as np
 
-from kinematics import Pose
+from kinematics import MecanumKinematics, Pose
 from kinematics.odometry import MecanumOdometry
 from kinematics.transforms import field_to_robot_many, robot_to_camera
 from sandbox.checks import positive_number
-from sandbox.config import MAX_SECONDS, GotoCommand, ScenarioConfig, whole_steps
+from sandbox.config import MAX_SECONDS, PROGRAM_SECONDS, TICK_TIMEOUT, GotoCommand, ScenarioConfig, whole_steps
 from sandbox.control import Controller
 from sandbox.physics.encoders import WheelEncoders
+from sandbox.physics.imu import Imu
+from sandbox.physics.pods import TrackingPods
+from sandbox.programs.gamepad import GamepadState
+from sandbox.programs.robot import Pod, Robot
+from sandbox.programs.runner import ProgramError, ProgramRunner
 from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain, physics_substeps
 from sandbox.physics.world import build_world
 from sandbox.scenario.checks import check_config
@@ -64,11 +83,16 @@ class Simulation:
     ----------
     config : ScenarioConfig
         The run, SI units throughout.
+    program : object, optional
+        The program to run (an instance, or a class to build with the scenario's
+        `program.params`); None runs the scenario's own: its `[program]`, else its
+        `[[commands]]` timeline.
     wheel_inertia : float
         J of each wheel with its gearbox at the wheel shaft, kg m^2 (see `sandbox.physics.robot`).
     """
 
-    def __init__(self, config: ScenarioConfig, *, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
+    def __init__(self, config: ScenarioConfig, program: object | None = None, *,
+                 wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
         if not isinstance(config, ScenarioConfig):
             raise TypeError(
                 f"Simulation takes a ScenarioConfig, got {type(config).__name__} {config!r:.60}; "
@@ -104,6 +128,17 @@ class Simulation:
         self._encoders = WheelEncoders(config.robot.encoder_cpr, config.robot.encoder_noise,
                                        np.random.default_rng(config.seed))
         self.odometry = MecanumOdometry(self.drivetrain.kinematics, Pose(start.x, start.y, start.theta), method="exp")
+        self.pods = TrackingPods(config.robot.odometry_pods, np.random.default_rng((config.seed, 2))) \
+            if config.robot.odometry_pods else None
+        self._pod_pose = (start.x, start.y, start.theta)
+        self.robot: Robot | None = None
+        """What a user's program sees (None while the timeline runs)."""
+        self._runner: ProgramRunner | None = None
+        self.error: ProgramError | None = None
+        """Why the program stopped the run early, if it did."""
+        self._pending_error: ProgramError | None = None
+        self.program = self._start_program(program)
+        """The program in charge: the user's object, or the timeline's `Controller`."""
         self._points_field = np.array([(p.x, p.y) for p in config.points], dtype=float).reshape(-1, 2)
         camera = config.robot.camera
         self._camera_mount = None if camera is None else Pose(camera.x, camera.y, camera.heading)
@@ -111,7 +146,10 @@ class Simulation:
         # time (commands switch on control ticks, but the run is not cut short by them);
         # a goto can finish early, so with gotos the run ends when the timeline does.
         end = config.duration
-        if end is None and not any(isinstance(c, GotoCommand) for c in config.commands):
+        if self._runner is not None:
+            # Without a duration a program runs until it finishes, or for PROGRAM_SECONDS.
+            end = PROGRAM_SECONDS if end is None else end
+        elif end is None and not any(isinstance(c, GotoCommand) for c in config.commands):
             end = config.timeline_end
         self._end_steps = None if end is None else whole_steps(end, self.physics_hz)
         self._steps = 0
@@ -122,14 +160,73 @@ class Simulation:
             name: []
             for name in (
                 "t", "pose", "twist", "wheel_speeds", "powers", "wheel_forces", "slip", "odometry",
-                "contacts", "obstacle_poses", "wheel_angles",
+                "contacts", "obstacle_poses", "wheel_angles", "command_index", "pods",
+                "motor_ticks", "motor_velocity", "imu", "gamepads", "telemetry",
             )
         }
         pose = self._true_pose()
-        self._control(pose)
-        self._record(pose)
-        if self._finished_now():
-            self._done = True
+        self._tick_and_record(pose, on_tick=True)
+
+    def _start_program(self, program: object | None) -> object:
+        """Set up the user's program (given, or named by the scenario), or keep the timeline."""
+        from sandbox.programs.loader import instantiate, resolve_program
+
+        config = self.config
+        spec = config.program
+        name = None
+        if program is None and spec is not None:
+            if config.commands:
+                raise ValueError(
+                    f"{config.source}: program and commands: a scenario runs one program, either [program] "
+                    "or a [[commands]] timeline; remove one"
+                )
+            cls, path = resolve_program(spec, config.source)
+            program = instantiate(cls, spec.params, path)
+            name = f"{cls.__name__} ({Path(path).name})"
+        elif isinstance(program, type):
+            program = instantiate(program, spec.params if spec is not None else {}, program.__qualname__)
+        if program is None:
+            return self.controller
+        name = name or type(program).__name__
+        units = config.units
+        length = units.length_from_si
+        robot_config = config.robot
+        kin = self.drivetrain.kinematics
+        pods = tuple(
+            Pod(p.name, length(p.x), length(p.y), p.heading, length(p.wheel_radius), p.cpr)
+            for p in robot_config.odometry_pods
+        )
+        self.robot = Robot(
+            MecanumKinematics(length(kin.wheel_radius), length(kin.half_track), length(kin.half_wheelbase)),
+            units.length, robot_config.encoder_cpr, pods, 1.0 / self.control_hz,
+            np.random.default_rng((config.seed, 3)),
+        )
+        self._imu = Imu(robot_config.imu, robot_config.start.theta, np.random.default_rng((config.seed, 1)))
+        self._tick_of_angle = robot_config.encoder_cpr / (2.0 * math.pi)
+        self._last_reading_time = 0.0
+        self._pads = [GamepadState(), GamepadState()]
+        self._pad_live: list[GamepadState | None] = [None, None]
+        self._pad_replaced = [False, False]
+        self._pad_events = _gamepad_timeline(config, self.control_hz)
+        self._pad_next = [0, 0]
+        timeout = spec.tick_timeout if spec is not None else TICK_TIMEOUT
+        self._runner = ProgramRunner(program, self.robot, name, _rate(timeout, f"{config.source}: program.tick_timeout"))
+        return program
+
+    @property
+    def program_name(self) -> str:
+        """The program in charge, as reports name it: "commands" for the timeline."""
+        return self._runner.name if self._runner is not None else "commands"
+
+    def set_gamepad(self, pad: int, state: GamepadState) -> None:
+        """Pad `pad` (1 or 2) reads `state` from the next control tick on: the one computed at
+        the end of the next `step()`. From then on it replaces that pad's `[[gamepad]]` timeline."""
+        if pad not in (1, 2) or isinstance(pad, bool):
+            raise ValueError(f"gamepad pad must be 1 or 2, got {pad!r}")
+        if not isinstance(state, GamepadState):
+            raise TypeError(f"set_gamepad takes a GamepadState, got {type(state).__name__}")
+        if self._runner is not None:
+            self._pad_live[pad - 1] = state
 
     # -- state ---------------------------------------------------------------------------
 
@@ -164,13 +261,16 @@ class Simulation:
         x, y = body.position
         return (x, y, body.angle)
 
-    def _control(self, pose: tuple[float, float, float]) -> None:
-        twist = (self.drivetrain.vx, self.drivetrain.vy, self.drivetrain.omega)
-        self.drivetrain.set_powers(self.controller.update(self._tick, pose, twist))
+    def _finished_program(self) -> bool:
+        return self._steps >= self._end_steps or (self.config.duration is None and self._runner.finished)
 
     def step(self) -> None:
-        """Advance one control tick (or to the end time, if that comes first) and record it."""
+        """Advance one control tick (or to the end time, if that comes first) and record it.
+
+        Raises ProgramError if the program stops the run (the row is recorded first).
+        """
         if self._done:
+            self._raise_pending()
             return
         target = self._tick_step(self._tick + 1)
         on_tick = True
@@ -179,29 +279,127 @@ class Simulation:
         drive = self.drivetrain
         drive_step = drive.step
         slip_seen = self._slip_since_row
-        for _ in range(target - self._steps):
-            if drive_step():
-                slip_seen[:] = [a or b for a, b in zip(slip_seen, drive.slip)]
+        if self.pods is None:
+            for _ in range(target - self._steps):
+                if drive_step():
+                    slip_seen[:] = [a or b for a, b in zip(slip_seen, drive.slip)]
+        else:
+            self._step_rolling_pods(target - self._steps)
         self._steps = target
         pose = self._true_pose()
         if on_tick:
             self._tick += 1
-            self._control(pose)
-        else:
+        self._tick_and_record(pose, on_tick)
+        self._raise_pending()
+
+    def _step_rolling_pods(self, steps: int) -> None:
+        """Physics steps with the tracking wheels rolled along after each (see `sandbox.physics.pods`)."""
+        drive, body, advance = self.drivetrain, self.drivetrain.body, self.pods.advance
+        slip_seen = self._slip_since_row
+        x0, y0, theta0 = self._pod_pose
+        for _ in range(steps):
+            if drive.step():
+                slip_seen[:] = [a or b for a, b in zip(slip_seen, drive.slip)]
+            (x1, y1), theta1 = body.position, body.angle
+            advance(x0, y0, theta0, x1, y1, theta1)
+            x0, y0, theta0 = x1, y1, theta1
+        self._pod_pose = (x0, y0, theta0)
+
+    def _tick_and_record(self, pose: tuple[float, float, float], on_tick: bool) -> None:
+        """Read the encoders, let the program set the powers (on a tick; else stop the motors),
+        record the row, and see whether the run is over."""
+        drive = self.drivetrain
+        angles = self._encoders.read(drive.wheel_angles)
+        runner = self._runner
+        if runner is None:
+            if on_tick:
+                twist = (drive.vx, drive.vy, drive.omega)
+                drive.set_powers(self.controller.update(self._tick, pose, twist))
+            else:
+                drive.set_powers((0.0, 0.0, 0.0, 0.0))
+            self._record(pose, angles)
+            if not on_tick or self._finished_now():
+                self._done = True
+            return
+        self._sense(pose, angles, on_tick)
+        try:
+            drive.set_powers(runner.update() if on_tick else (0.0, 0.0, 0.0, 0.0))
+        except ProgramError as err:
             drive.set_powers((0.0, 0.0, 0.0, 0.0))
-        self._record(pose)
-        if not on_tick or self._finished_now():
+            self.error = self._pending_error = err
             self._done = True
+        self._record(pose, angles)
+        if not self._done and (not on_tick or self._finished_program()):
+            self._done = True
+            try:
+                runner.stop()
+            except ProgramError as err:
+                self.error = self._pending_error = err
+
+    def _raise_pending(self) -> None:
+        err = self._pending_error
+        if err is not None:
+            self._pending_error = None
+            raise err
 
     def run(self) -> Trajectory:
-        """Run to the end and return the whole trajectory."""
-        while not self._done:
-            self.step()
+        """Run to the end and return the whole trajectory.
+
+        Raises ProgramError if the program stops the run; its `trajectory` holds the rows so far.
+        """
+        try:
+            while not self._done:
+                self.step()
+            self._raise_pending()
+        except ProgramError as err:
+            err.trajectory = self.trajectory()
+            raise
         return self.trajectory()
+
+    # -- what a user's program reads -------------------------------------------------------
+
+    def _sense(self, pose: tuple[float, float, float], angles, on_tick: bool) -> None:
+        """Refresh the robot's sensors for this row: encoders, IMU, pods, gamepads, time."""
+        robot = self.robot
+        t = self._steps / self.physics_hz
+        robot.tick, robot.time = self._tick, t
+        per_angle = self._tick_of_angle
+        elapsed = t - self._last_reading_time
+        self._last_reading_time = t
+        for motor, angle in zip(robot.motors, angles):
+            position = round(angle * per_angle) if per_angle else angle
+            motor.velocity = (position - motor.position) / elapsed if elapsed > 0 else 0.0
+            motor.position = position
+        imu = robot.imu
+        if imu.reset_requested:
+            imu.reset_requested = False
+            self._imu.reset_yaw(pose[2], t)
+        imu.heading, imu.rate = self._imu.read(pose[2], self.drivetrain.omega, t)
+        if self.pods is not None:
+            for pod, value in zip(robot.pods.values(), self.pods.read()):
+                pod.position = value
+        if on_tick:
+            self._update_pads()
+
+    def _update_pads(self) -> None:
+        pads, tick = self._pads, self._tick
+        for i in (0, 1):
+            live = self._pad_live[i]
+            if live is not None:
+                pads[i], self._pad_live[i], self._pad_replaced[i] = live, None, True
+                continue
+            if self._pad_replaced[i]:
+                continue
+            events, k = self._pad_events[i], self._pad_next[i]
+            while k < len(events) and events[k][0] <= tick:
+                pads[i] = events[k][1]
+                k += 1
+            self._pad_next[i] = k
+        self.robot.gamepad1, self.robot.gamepad2 = pads
 
     # -- recording -----------------------------------------------------------------------
 
-    def _record(self, pose: tuple[float, float, float]) -> None:
+    def _record(self, pose: tuple[float, float, float], angles) -> None:
         rows = self._rows
         drive = self.drivetrain
         rows["t"].append(self._steps / self.physics_hz)
@@ -212,7 +410,7 @@ class Simulation:
         rows["wheel_forces"].append(drive.wheel_forces() if self._steps else (0.0, 0.0, 0.0, 0.0))
         rows["slip"].append(tuple(self._slip_since_row))
         self._slip_since_row = [False, False, False, False]
-        rows["wheel_angles"].append(self._encoders.read(drive.wheel_angles))
+        rows["wheel_angles"].append(angles)
         rows["contacts"].append(self._contacts())
         if self.world.moving:
             rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.moving))
@@ -221,6 +419,20 @@ class Simulation:
         if not math.isfinite(sum(pose) + sum(rows["twist"][-1])
                              + (sum(map(sum, rows["obstacle_poses"][-1])) if self.world.moving else 0.0)):
             require_last_row_finite(self.config, rows)  # NonFiniteState, naming the body and the time
+        robot = self.robot
+        if robot is None:
+            rows["command_index"].append(self.controller.index)
+            if self.pods is not None:
+                rows["pods"].append(self.pods.read())
+            return
+        rows["command_index"].append(-1)
+        if self.pods is not None:
+            rows["pods"].append(tuple(pod.position for pod in robot.pods.values()))
+        rows["motor_ticks"].append(tuple(m.position for m in robot.motors))
+        rows["motor_velocity"].append(tuple(m.velocity for m in robot.motors))
+        rows["imu"].append((robot.imu.heading, robot.imu.rate))
+        rows["gamepads"].append((robot.gamepad1, robot.gamepad2))
+        rows["telemetry"].append(dict(robot.telemetry))
 
     def _contacts(self) -> int:
         count = [0]
@@ -287,7 +499,51 @@ class Simulation:
             points_camera=points_camera,
             points_in_view=points_in_view,
             wheel_angles=_stack(rows["wheel_angles"], n, 4),
+            command_index=np.array(rows["command_index"], dtype=int).reshape(n),
+            pod_ticks=_stack(rows["pods"], n, len(self.pods.pods)) if self.pods is not None else None,
+            program=self.program_name,
+            error=None if self.error is None else str(self.error),
+            **self._program_rows(rows, n),
         )
+
+    def _program_rows(self, rows: dict[str, list], n: int) -> dict:
+        """The Trajectory fields of what a user's program read and wrote (none for the timeline)."""
+        if self._runner is None:
+            return {}
+        as_row: dict[int, tuple] = {}  # a pad's state changes rarely: convert each object once
+        pads = []
+        for pair in rows["gamepads"]:
+            for state in pair:
+                values = as_row.get(id(state))
+                if values is None:
+                    values = as_row[id(state)] = tuple(float(v) for v in state.as_dict().values())
+                pads.append(values)
+        width = len(GamepadState.__slots__)
+        return {
+            "motor_ticks": _stack(rows["motor_ticks"], n, 4),
+            "motor_velocity": _stack(rows["motor_velocity"], n, 4),
+            "imu": _stack(rows["imu"], n, 2),
+            "gamepads": _stack(pads, 2 * n, width).reshape(n, 2, width),
+            "telemetry": tuple(rows["telemetry"]),
+            "warnings": self._runner.warnings(),
+        }
+
+
+def _gamepad_timeline(config: ScenarioConfig, control_hz: float) -> tuple[list, list]:
+    """Each pad's `[[gamepad]]` entries as (first control tick, whole state), in tick order
+    (entries on the same tick in file order), each state built on the one before."""
+    timelines: tuple[list, list] = ([], [])
+    for k, event in sorted(enumerate(config.gamepad), key=lambda e: (whole_steps(e[1].at, control_hz), e[0])):
+        if event.pad not in (1, 2) or isinstance(event.pad, bool):
+            raise ValueError(f"{config.source}: gamepad[{k}].pad must be 1 or 2, got {event.pad!r}")
+        events = timelines[event.pad - 1]
+        base = events[-1][1] if events else GamepadState()
+        try:
+            state = GamepadState.from_mapping(dict(event.values), base)
+        except ValueError as err:
+            raise ValueError(f"{config.source}: gamepad[{k}].{err}") from None
+        events.append((whole_steps(event.at, control_hz), state))
+    return timelines
 
 
 def _stack(rows: list, n: int, width: int, dtype: type = float) -> np.ndarray:

@@ -30,7 +30,23 @@ points_camera      (N, P, 2)    each tracked point in the camera frame, or None
 points_in_view     (N, P)       bool, inside the camera's field of view, or None
 wheel_angles       (N, 4)       rad, lf lb rb rf, the encoder readings odometry integrates,
                                 or None
+command_index      (N,)         int, the running `[[commands]]` entry; -1 after the timeline
+                                or when a user's program runs (None: not recorded)
+motor_ticks        (N, 4)       what the program read of each encoder: ticks (rad with
+                                encoder_cpr 0), lf lb rb rf; None for the timeline
+motor_velocity     (N, 4)       the same per second, over the last reading's interval
+imu                (N, 2)       the IMU's heading (rad, (-pi, pi], zero at the start) and
+                                rate (rad/s) as the program read them
+pod_ticks          (N, Q)       each tracking wheel's reading (ticks; rad with cpr 0), in
+                                `config.robot.odometry_pods` order; None without pods
+gamepads           (N, 2, G)    gamepad1 and gamepad2 as the program read them, fields in
+                                `sandbox.programs.gamepad.FIELDS` order (buttons 0 or 1)
+telemetry          N dicts      the program's telemetry after each tick (numbers, strings)
 =================  ===========  ==========================================================
+
+`program` names what drove the robot ("commands" for the timeline), `warnings` what a
+person should know (clipped powers, say) and `error` why the program stopped the run
+early (its traceback), or None. The program columns are None when the timeline ran.
 """
 
 from __future__ import annotations
@@ -177,6 +193,16 @@ class Trajectory:
     points_in_view: np.ndarray | None = None
     wheel_angles: np.ndarray | None = None
     outcomes: tuple[CommandOutcome, ...] = ()
+    command_index: np.ndarray | None = None
+    motor_ticks: np.ndarray | None = None
+    motor_velocity: np.ndarray | None = None
+    imu: np.ndarray | None = None
+    pod_ticks: np.ndarray | None = None
+    gamepads: np.ndarray | None = None
+    telemetry: tuple[Mapping[str, float | int | bool | str], ...] | None = None
+    program: str = "commands"
+    warnings: tuple[str, ...] = ()
+    error: str | None = None
 
     def __post_init__(self) -> None:
         require_finite(self.config, self.t, {name: getattr(self, name) for name in (*_BODIES, "obstacle_poses")})
@@ -264,7 +290,11 @@ class Trajectory:
         odo_heading, heading_unwrapped and odo_heading_unwrapped (continuous, for plots and
         counting turns), enc_* (encoder angles, angle units), contacts,
         `<point>_camera_x/_y/_in_view` (with a camera) and `<obstacle>_x/_y/_heading` per
-        obstacle (named by its `name`, else obstacle<k>).
+        obstacle (named by its `name`, else obstacle<k>). Then what the program saw and
+        wrote: command_index; with a user's program ticks_* (encoder positions) and
+        ticks_per_s_*, imu_heading (angle units) and imu_rate (angle units/s);
+        pod_<name> (tracking wheel ticks) with pods; gamepad1_<field> / gamepad2_<field>
+        for a pad that left rest; telemetry_<key> for each numeric telemetry key.
         """
         units = self.config.units
         length, angle = units.length_from_si, units.angle_from_si
@@ -317,7 +347,58 @@ class Trajectory:
             cols[f"{name}_x"] = poses[:, k, 0]
             cols[f"{name}_y"] = poses[:, k, 1]
             cols[f"{name}_heading"] = poses[:, k, 2]
+        cols.update(self._program_columns())
         return cols
+
+    def _program_columns(self) -> dict[str, np.ndarray]:
+        """What the program read and wrote, after the state columns (see `columns`)."""
+        from sandbox.programs.gamepad import FIELDS, TRIGGERS, STICKS
+
+        angle = self.config.units.angle_from_si
+        cols: dict[str, np.ndarray] = {}
+        if self.command_index is not None:
+            cols["command_index"] = self.command_index
+        if self.motor_ticks is not None:
+            for i, wheel in enumerate(WHEEL_NAMES):
+                cols[f"ticks_{wheel}"] = self.motor_ticks[:, i]
+            for i, wheel in enumerate(WHEEL_NAMES):
+                cols[f"ticks_per_s_{wheel}"] = self.motor_velocity[:, i]
+        if self.imu is not None:
+            cols["imu_heading"] = angle(self.imu[:, 0])
+            cols["imu_rate"] = angle(self.imu[:, 1])
+        if self.pod_ticks is not None:
+            for k, pod in enumerate(self.config.robot.odometry_pods):
+                cols[f"pod_{pod.name}"] = self.pod_ticks[:, k]
+        if self.gamepads is not None:
+            analogue = set(STICKS) | set(TRIGGERS)
+            for pad in (0, 1):
+                values = self.gamepads[:, pad, :]
+                if not values.any():
+                    continue  # a pad nobody touched adds 21 columns of zeros
+                for j, field in enumerate(FIELDS):
+                    cols[f"gamepad{pad + 1}_{field}"] = values[:, j] if field in analogue else values[:, j] != 0
+        for key, column in self.telemetry_columns().items():
+            cols[f"telemetry_{key}"] = column
+        return cols
+
+    def telemetry_columns(self) -> dict[str, np.ndarray]:
+        """Each telemetry key that ever held a number: its value per row (NaN where it held
+        none or text), as the program wrote it; keys in the order they first appeared."""
+        rows = self.telemetry or ()
+        keys: dict[str, None] = {}
+        for row in rows:
+            for key, value in row.items():
+                if not isinstance(value, str):
+                    keys.setdefault(key)
+        out = {}
+        for key in keys:
+            column = np.full(len(rows), np.nan)
+            for k, row in enumerate(rows):
+                value = row.get(key)
+                if value is not None and not isinstance(value, str):
+                    column[k] = float(value)
+            out[key] = column
+        return out
 
     def units(self) -> dict[str, str]:
         """The unit of each kind of column, for JSON and HUD text."""

@@ -1,0 +1,135 @@
+"""Finding a program: a Python file (or a bundled one by name), and the class in it.
+
+A file that does not import, a class name that is not there, a class that is not a
+program, or params its constructor refuses are bad input: `ProgramLoadError`, a
+ValueError whose message is one line naming the file (the CLI's exit 2). The file is
+imported afresh for every run, so module-level state in it cannot leak from one run into
+the next; its folder is on ``sys.path`` while it imports, so it may import its neighbours.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import importlib.util
+import inspect
+import sys
+import traceback
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from sandbox.assets import assets_dir
+from sandbox.programs.runner import program_kind
+from sandbox.programs.timelimit import TickTimeout, WallTimeLimit
+
+IMPORT_TIMEOUT = 10.0
+"""Wall-time seconds a program file may take to import."""
+
+
+class ProgramLoadError(ValueError):
+    """A program that cannot be loaded; str() is one line, ``FILE: what is wrong``."""
+
+
+def programs_dir() -> Path:
+    """The folder of bundled programs."""
+    return assets_dir() / "programs"
+
+
+def bundled_programs() -> dict[str, Path]:
+    """{name: path} of the bundled programs (a name is the file's stem), sorted."""
+    folder = programs_dir()
+    if not folder.is_dir():
+        return {}
+    return {p.stem: p for p in sorted(folder.glob("*.py")) if not p.name.startswith("_")}
+
+
+def bundled_program(name: str, where: str = "program.bundled") -> Path:
+    """The path of bundled program `name`; ProgramLoadError naming the choices otherwise."""
+    programs = bundled_programs()
+    if name in programs:
+        return programs[name]
+    near = difflib.get_close_matches(name, list(programs), n=1)
+    hint = f" (did you mean '{near[0]}'?)" if near else ""
+    raise ProgramLoadError(f"{where}: no bundled program '{name}'{hint}; the bundled programs are {', '.join(programs)}")
+
+
+def _import(path: Path) -> Any:
+    module_name = f"_sandbox_program_{path.stem}"
+    spec = importlib.util.spec_from_file_location(module_name, path)
+    if spec is None or spec.loader is None:
+        raise ProgramLoadError(f"{path}: not a Python file")
+    module = importlib.util.module_from_spec(spec)
+    folder = str(path.parent)
+    sys.path.insert(0, folder)
+    sys.modules[module_name] = module  # dataclasses and pickling look the module up here
+    try:
+        with WallTimeLimit(IMPORT_TIMEOUT):
+            spec.loader.exec_module(module)
+    except TickTimeout:
+        raise ProgramLoadError(f"{path}: does not import: it ran longer than {IMPORT_TIMEOUT:g} s") from None
+    except SyntaxError as exc:
+        raise ProgramLoadError(f"{path}:{exc.lineno}: does not import: SyntaxError: {exc.msg}") from None
+    except BaseException as exc:  # noqa: BLE001 - whatever the file raises, it does not import
+        if isinstance(exc, KeyboardInterrupt):
+            raise
+        line = [f.lineno for f in traceback.extract_tb(exc.__traceback__) if Path(f.filename) == path]
+        at = f":{line[-1]}" if line else ""
+        raise ProgramLoadError(f"{path}{at}: does not import: {type(exc).__name__}: {exc}") from None
+    finally:
+        if sys.path and sys.path[0] == folder:
+            del sys.path[0]
+    return module
+
+
+def load_program_class(path: str | Path, class_name: str | None = None) -> type:
+    """The program class `class_name` from the file at `path` (or its only program class)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ProgramLoadError(f"{path}: no such program file")
+    module = _import(path.resolve())
+    defined = {
+        name: obj for name, obj in vars(module).items()
+        if inspect.isclass(obj) and obj.__module__ == module.__name__
+    }
+    programs = [name for name, obj in defined.items() if program_kind(obj) is not None]
+    if class_name is None:
+        if len(programs) == 1:
+            return defined[programs[0]]
+        if not programs:
+            raise ProgramLoadError(f"{path}: defines no program (a class with loop(robot) or run(robot))")
+        raise ProgramLoadError(f"{path}: defines {len(programs)} programs ({', '.join(programs)}); name one with class")
+    found = getattr(module, class_name, None)
+    if found is None:
+        near = difflib.get_close_matches(class_name, programs or list(defined), n=1)
+        hint = f" (did you mean '{near[0]}'?)" if near else ""
+        listed = f"; its programs are {', '.join(programs)}" if programs else "; it defines no program"
+        raise ProgramLoadError(f"{path}: has no class '{class_name}'{hint}{listed}")
+    if not inspect.isclass(found) or program_kind(found) is None:
+        raise ProgramLoadError(f"{path}: '{class_name}' is not a program: a program is a class with a "
+                               "loop(robot) or run(robot) method")
+    return found
+
+
+def instantiate(cls: type, params: Mapping[str, Any], path: str | Path) -> Any:
+    """``cls(**params)`` (a deep copy of them, so a program that edits its params cannot
+    change the next run's); a constructor that refuses them is ProgramLoadError."""
+    try:
+        with WallTimeLimit(IMPORT_TIMEOUT):
+            return cls(**copy.deepcopy(dict(params)))
+    except TickTimeout:
+        raise ProgramLoadError(f"{path}: {cls.__name__}(...) ran longer than {IMPORT_TIMEOUT:g} s") from None
+    except BaseException as exc:  # noqa: BLE001
+        if isinstance(exc, KeyboardInterrupt):
+            raise
+        given = ", ".join(f"{k}={v!r}" for k, v in params.items())
+        raise ProgramLoadError(f"{path}: program.params: {cls.__name__}({given}) raised "
+                               f"{type(exc).__name__}: {exc}") from None
+
+
+def resolve_program(spec, source: str) -> tuple[type, Path]:
+    """The class and file a `ProgramConfig` names (`source` is the scenario, for messages)."""
+    if (spec.file is None) == (spec.bundled is None):
+        raise ProgramLoadError(f"{source}: program: give exactly one of file and bundled")
+    path = Path(spec.file) if spec.file is not None else bundled_program(spec.bundled, f"{source}: program.bundled")
+    return load_program_class(path, spec.class_name), path

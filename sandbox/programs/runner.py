@@ -1,0 +1,230 @@
+"""Running a user's program object, one control tick per call: the adapter between the
+simulation and the two FTC shapes.
+
+- iterative (the object has ``loop``): tick 0 calls ``init(robot)``, ``start(robot)`` and
+  ``loop(robot)`` (each if present); every later tick calls ``loop(robot)``;
+- linear (the object has ``run``): tick 0 calls ``init(robot)`` if present, then
+  ``run(robot)`` and runs it to its first ``yield``; every later tick resumes it to the next
+  one. When it returns the program is finished and the motors stop.
+
+``stop(robot)`` is called once when the run ends normally. The powers a tick leaves in
+``robot.lf.power`` ... are what the motors get until the next tick, clipped to [-1, 1];
+each motor's clipping is counted for the run's warnings.
+
+Everything the program does happens inside a `WallTimeLimit`: a tick that takes longer
+than the limit stops the run. An exception in the program stops the run too; both become
+a `ProgramError` whose message shows the program's own traceback frames (the sandbox's
+are left out: they are not what a student debugs).
+"""
+
+from __future__ import annotations
+
+import inspect
+import traceback
+import types
+from pathlib import Path
+from typing import Any
+
+from sandbox.programs.robot import Robot
+from sandbox.programs.timelimit import TickTimeout, WallTimeLimit
+
+_SANDBOX_DIR = str(Path(__file__).resolve().parents[1])
+
+
+class ProgramError(Exception):
+    """A user's program crashed or ran past its tick's wall-time limit.
+
+    `tick` and `time` say when; `kind` is "crash" or "timeout"; str() is the whole report
+    (where, then the program's traceback). `trajectory`, when set, holds every row up to
+    and including the tick it stopped at.
+    """
+
+    def __init__(self, message: str, *, tick: int, time: float, kind: str):
+        super().__init__(message)
+        self.tick, self.time, self.kind = tick, time, kind
+        self.trajectory = None
+
+    def __reduce__(self):  # picklable for `check --jobs`
+        return (_rebuild_error, (str(self), self.tick, self.time, self.kind))
+
+
+def _rebuild_error(message: str, tick: int, time: float, kind: str) -> ProgramError:
+    return ProgramError(message, tick=tick, time=time, kind=kind)
+
+
+def program_kind(program: Any) -> str | None:
+    """"linear" (a callable ``run``), "iterative" (a callable ``loop``), or None (not a program).
+
+    >>> class A:
+    ...     def loop(self, robot): pass
+    >>> program_kind(A()), program_kind(object())
+    ('iterative', None)
+    """
+    if callable(getattr(program, "run", None)):
+        return "linear"
+    if callable(getattr(program, "loop", None)):
+        return "iterative"
+    return None
+
+
+def user_traceback(exc: BaseException) -> str:
+    """The traceback of `exc` without the sandbox's own frames (the program's, and any
+    library's it called, stay), ending in the exception line."""
+    frames = [f for f in traceback.extract_tb(exc.__traceback__) if not f.filename.startswith(_SANDBOX_DIR)]
+    lines = ["Traceback (most recent call last):\n"] if frames else []
+    lines += traceback.format_list(frames)
+    lines += traceback.format_exception_only(type(exc), exc)
+    return "".join(lines).rstrip("\n")
+
+
+class ProgramRunner:
+    """One user program driving one simulated robot.
+
+    Parameters
+    ----------
+    program : object
+        The program (an instance; see `program_kind`).
+    robot : Robot
+        What it reads and drives; the simulation refreshes its sensors before each tick.
+    name : str
+        How reports name it ("Auto from my_auto.py").
+    tick_timeout : float
+        Wall-time seconds a tick may take.
+    """
+
+    def __init__(self, program: Any, robot: Robot, name: str, tick_timeout: float):
+        kind = program_kind(program)
+        if kind is None:
+            raise TypeError(f"{name} is not a program: it has no loop(robot) or run(robot) method")
+        self.program = program
+        self.robot = robot
+        self.name = name
+        self.kind = kind
+        self.finished = False
+        self._limit = WallTimeLimit(tick_timeout)
+        self._generator: types.GeneratorType | None = None
+        self._clipped = [[0, 0.0, 0.0] for _ in robot.motors]  # count, first time, first value
+        self._notes: list[str] = []
+        self._stopped = False
+
+    # -- ticks ----------------------------------------------------------------------------
+
+    def update(self) -> tuple[float, float, float, float]:
+        """Run the program for the robot's current tick; the four powers to apply (clipped).
+
+        Raises ProgramError when the program raises or runs out of time.
+        """
+        robot = self.robot
+        if not self.finished:
+            self._call(self._tick)
+            self._check_sleeps()
+        if self.finished and self.kind == "linear":
+            for motor in robot.motors:  # a finished OpMode's motors stop, as on the robot
+                motor._power = 0.0
+        return self._clip()
+
+    def _tick(self) -> None:
+        robot, program = self.robot, self.program
+        if robot.tick == 0:
+            init = getattr(program, "init", None)
+            if callable(init):
+                init(robot)
+            if self.kind == "iterative":
+                start = getattr(program, "start", None)
+                if callable(start):
+                    start(robot)
+            else:
+                generator = program.run(robot)
+                if not inspect.isgenerator(generator):
+                    self.finished = True
+                    self._notes.append(
+                        f"{self.name}: run() has no yield, so all of it ran at once at t = 0; "
+                        "end each control tick with `yield` (or `yield from robot.sleep(seconds)`)"
+                    )
+                    return
+                self._generator = generator
+        if self.kind == "iterative":
+            program.loop(robot)
+            return
+        try:
+            next(self._generator)
+        except StopIteration:
+            self.finished = True
+
+    def stop(self) -> None:
+        """The run ended: call the program's ``stop(robot)`` (iterative), or close its generator."""
+        if self._stopped:
+            return
+        self._stopped = True
+        if self.kind == "iterative":
+            stop = getattr(self.program, "stop", None)
+            if callable(stop):
+                self._call(lambda: stop(self.robot))
+        elif self._generator is not None and not self.finished:
+            self._call(self._generator.close)
+
+    def _call(self, body) -> None:
+        robot = self.robot
+        limit = self._limit
+        try:
+            with limit:
+                body()
+        except TickTimeout:
+            pass
+        except (KeyboardInterrupt, SystemExit) as exc:
+            if isinstance(exc, KeyboardInterrupt):
+                raise
+            self._crash(exc)
+        except BaseException as exc:  # noqa: BLE001 - anything the program raises stops the run
+            if not limit.fired:
+                self._crash(exc)
+        if limit.fired:
+            raise ProgramError(
+                f"{self.name}: control tick {robot.tick} (t = {robot.time:.4g} s) took longer than "
+                f"{limit.seconds:g} s of wall time and was stopped: a loop that never ends or never yields? "
+                "(a linear program must `yield` inside its while loops; the limit is [program] tick_timeout)",
+                tick=robot.tick, time=robot.time, kind="timeout",
+            )
+
+    def _crash(self, exc: BaseException) -> None:
+        robot = self.robot
+        raise ProgramError(
+            f"{self.name} raised {type(exc).__name__} at control tick {robot.tick} (t = {robot.time:.4g} s):\n"
+            + user_traceback(exc),
+            tick=robot.tick, time=robot.time, kind="crash",
+        ) from exc
+
+    def _check_sleeps(self) -> None:
+        pending = self.robot.pending_sleeps
+        if pending:
+            if any(not s.started for s in pending) and not any("robot.sleep" in n for n in self._notes):
+                self._notes.append(
+                    f"{self.name}: robot.sleep(...) was called without `yield from` at t = {self.robot.time:.4g} s, "
+                    "so it did not wait; write `yield from robot.sleep(seconds)`"
+                )
+            pending.clear()
+
+    def _clip(self) -> tuple[float, float, float, float]:
+        out = []
+        for motor, seen in zip(self.robot.motors, self._clipped):
+            p = motor._power
+            if not -1.0 <= p <= 1.0:
+                if not seen[0]:
+                    seen[1], seen[2] = self.robot.time, p
+                seen[0] += 1
+                p = 1.0 if p > 1.0 else -1.0
+            out.append(p)
+        return (out[0], out[1], out[2], out[3])
+
+    # -- reporting ------------------------------------------------------------------------
+
+    def warnings(self) -> tuple[str, ...]:
+        """What a person should know about the run: clipped powers, a sleep without yield."""
+        out = []
+        for motor, (count, first_time, first_value) in zip(self.robot.motors, self._clipped):
+            if count:
+                out.append(
+                    f"robot.{motor.name}.power was outside [-1, 1] on {count} control tick"
+                    f"{'' if count == 1 else 's'} and was clipped (first at t = {first_time:.4g} s: {first_value:g})"
+                )
+        return tuple(out + self._notes)

@@ -1,0 +1,119 @@
+"""A wall-clock limit on one call into a user's program, without threads.
+
+An endless ``while True:`` in a program must not hang `sandbox run`, `check --jobs` or a
+test run. The program runs in the caller's thread (it has to: it is deterministic and
+steps with the simulation), so the limit is a POSIX interval timer: `signal.setitimer`
+delivers SIGALRM to the main thread when the time is up, and the handler raises
+`TickTimeout` inside whatever the program was doing. The timer repeats every `REPEAT` s
+until the call ends. A bare ``except:`` in a loop can swallow every one of those raises,
+so from the second on the handler also sets a line tracer on the program's frames (and
+`sys.settrace` for new ones) that raises again on the next line of the program's own code
+(not the sandbox's, the standard library's or an installed package's), the lines of the except clauses included. CPython drops a tracer that raises, so
+each repeat sets it again: every repeat climbs out of at least one more except clause,
+and the exception soon reaches the caller. The previous tracer (a debugger's, coverage's)
+comes back afterwards.
+
+Signals reach only the main thread: elsewhere (or on a platform without setitimer) the
+limit cannot interrupt anything, and `WallTimeLimit.enforced` says so. A timer a caller
+had running (pytest-timeout's, say) is put back, less the time spent, afterwards.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+import time
+from pathlib import Path
+
+_SANDBOX_DIR = str(Path(__file__).resolve().parents[1])
+# The tracer raises only in the program's own code: not the sandbox's, and not the standard
+# library's or an installed package's (a garbage-collection callback in pymunk, say).
+_NOT_PROGRAM = tuple({_SANDBOX_DIR, sys.prefix, sys.base_prefix, sys.exec_prefix})
+
+
+def _programs_code(frame) -> bool:
+    return not frame.f_code.co_filename.startswith(_NOT_PROGRAM)
+
+REPEAT = 0.05
+"""s between repeated interrupts once the limit has passed."""
+
+
+class TickTimeout(BaseException):
+    """Raised inside a program that ran past its wall-time limit. A BaseException, so the
+    program's own ``except Exception:`` does not swallow it."""
+
+
+class WallTimeLimit:
+    """Context manager: the body may take at most `seconds` of wall time.
+
+    >>> limit = WallTimeLimit(5.0)
+    >>> with limit:
+    ...     total = sum(range(1000))
+    >>> limit.fired
+    False
+    """
+
+    __slots__ = ("seconds", "fired", "_old_handler", "_old_timer", "_started", "_armed", "_traced", "_old_trace")
+
+    def __init__(self, seconds: float):
+        self.seconds = float(seconds)
+        self.fired = False
+        self._old_handler = None
+        self._old_timer = (0.0, 0.0)
+        self._started = 0.0
+        self._armed = False
+        self._traced: list = []
+        self._old_trace = None
+
+    @property
+    def enforced(self) -> bool:
+        """True where the limit can interrupt: the main thread, on a POSIX system."""
+        return hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+
+    def _fire(self, signum, frame) -> None:
+        if self.fired:
+            # An error in a tracer unsets it (CPython's rule), so every repeat sets it again.
+            if not self._traced:
+                self._old_trace = sys.gettrace()
+            sys.settrace(self._trace)
+            while frame is not None:
+                if _programs_code(frame):
+                    frame.f_trace = self._trace
+                    frame.f_trace_lines = True
+                    self._traced.append(frame)
+                frame = frame.f_back
+        self.fired = True
+        raise TickTimeout(f"took longer than {self.seconds:g} s of wall time")
+
+    def _trace(self, frame, event, arg):
+        if not _programs_code(frame):
+            return None  # the sandbox's own frames run on, to catch what climbs out
+        if event == "line":
+            raise TickTimeout(f"took longer than {self.seconds:g} s of wall time")
+        return self._trace
+
+    def __enter__(self) -> WallTimeLimit:
+        self.fired = False
+        self._armed = self.enforced
+        if self._armed:
+            self._old_handler = signal.signal(signal.SIGALRM, self._fire)
+            self._started = time.monotonic()
+            self._old_timer = signal.setitimer(signal.ITIMER_REAL, self.seconds, REPEAT)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if not self._armed:
+            return
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, self._old_handler)
+        if self._traced:
+            sys.settrace(self._old_trace)
+            for frame in self._traced:
+                frame.f_trace = None
+            self._traced.clear()
+        delay, interval = self._old_timer
+        if delay > 0:
+            remaining = delay - (time.monotonic() - self._started)
+            signal.setitimer(signal.ITIMER_REAL, max(remaining, 1e-3), interval)
+        self._armed = False
