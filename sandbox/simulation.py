@@ -313,8 +313,7 @@ class Simulation:
         runner = self._runner
         if runner is None:
             if on_tick:
-                twist = (drive.vx, drive.vy, drive.omega)
-                drive.set_powers(self.controller.update(self._tick, pose, twist))
+                self._control(pose)
             else:
                 drive.set_powers((0.0, 0.0, 0.0, 0.0))
             self._record(pose, angles)
@@ -335,6 +334,11 @@ class Simulation:
                 runner.stop()
             except ProgramError as err:
                 self.error = self._pending_error = err
+
+    def _control(self, pose: tuple[float, float, float]) -> None:
+        """The timeline's tick: the built-in program sets the powers from the true pose and twist."""
+        drive = self.drivetrain
+        drive.set_powers(self.controller.update(self._tick, pose, (drive.vx, drive.vy, drive.omega)))
 
     def _raise_pending(self) -> None:
         err = self._pending_error

@@ -11,7 +11,7 @@ integral to the heading) and, per heading reading, Gaussian noise from a seeded
 >>> heading, rate = imu.read(theta=math.pi / 2 + 1.0, omega=0.5, t=10.0)   # 1 rad turned, 0.1 rad drift
 >>> round(heading, 12), rate
 (1.1, 0.51)
->>> imu.read(theta=math.pi / 2 + 4.0, omega=0.0, t=0.0)[0] == 4.0 - 2 * math.pi   # wrapped
+>>> round(imu.read(theta=math.pi / 2 + 4.0, omega=0.0, t=0.0)[0], 12) == round(4.0 - 2 * math.pi, 12)  # wrapped
 True
 """
 

@@ -8,7 +8,8 @@ delivers SIGALRM to the main thread when the time is up, and the handler raises
 until the call ends. A bare ``except:`` in a loop can swallow every one of those raises,
 so from the second on the handler also sets a line tracer on the program's frames (and
 `sys.settrace` for new ones) that raises again on the next line of the program's own code
-(not the sandbox's, the standard library's or an installed package's), the lines of the except clauses included. CPython drops a tracer that raises, so
+(the files of the frames it interrupted, leaving out the sandbox's, the standard
+library's and installed packages': a garbage-collection callback in pymunk, say), the lines of the except clauses included. CPython drops a tracer that raises, so
 each repeat sets it again: every repeat climbs out of at least one more except clause,
 and the exception soon reaches the caller. The previous tracer (a debugger's, coverage's)
 comes back afterwards.
@@ -27,13 +28,12 @@ import time
 from pathlib import Path
 
 _SANDBOX_DIR = str(Path(__file__).resolve().parents[1])
-# The tracer raises only in the program's own code: not the sandbox's, and not the standard
-# library's or an installed package's (a garbage-collection callback in pymunk, say).
 _NOT_PROGRAM = tuple({_SANDBOX_DIR, sys.prefix, sys.base_prefix, sys.exec_prefix})
 
 
 def _programs_code(frame) -> bool:
-    return not frame.f_code.co_filename.startswith(_NOT_PROGRAM)
+    filename = frame.f_code.co_filename
+    return not filename.startswith(_NOT_PROGRAM) and not filename.startswith("<")
 
 REPEAT = 0.05
 """s between repeated interrupts once the limit has passed."""
@@ -54,7 +54,8 @@ class WallTimeLimit:
     False
     """
 
-    __slots__ = ("seconds", "fired", "_old_handler", "_old_timer", "_started", "_armed", "_traced", "_old_trace")
+    __slots__ = ("seconds", "fired", "_old_handler", "_old_timer", "_started", "_armed", "_traced", "_old_trace",
+                 "_files")
 
     def __init__(self, seconds: float):
         self.seconds = float(seconds)
@@ -65,6 +66,7 @@ class WallTimeLimit:
         self._armed = False
         self._traced: list = []
         self._old_trace = None
+        self._files: set[str] = set()
 
     @property
     def enforced(self) -> bool:
@@ -79,6 +81,7 @@ class WallTimeLimit:
             sys.settrace(self._trace)
             while frame is not None:
                 if _programs_code(frame):
+                    self._files.add(frame.f_code.co_filename)
                     frame.f_trace = self._trace
                     frame.f_trace_lines = True
                     self._traced.append(frame)
@@ -87,7 +90,7 @@ class WallTimeLimit:
         raise TickTimeout(f"took longer than {self.seconds:g} s of wall time")
 
     def _trace(self, frame, event, arg):
-        if not _programs_code(frame):
+        if frame.f_code.co_filename not in self._files:
             return None  # the sandbox's own frames run on, to catch what climbs out
         if event == "line":
             raise TickTimeout(f"took longer than {self.seconds:g} s of wall time")
@@ -112,6 +115,7 @@ class WallTimeLimit:
             for frame in self._traced:
                 frame.f_trace = None
             self._traced.clear()
+            self._files.clear()
         delay, interval = self._old_timer
         if delay > 0:
             remaining = delay - (time.monotonic() - self._started)

@@ -44,10 +44,10 @@ def test_ten_thousand_static_obstacles_are_not_recorded_every_tick(monkeypatch):
     # The CSV still has every obstacle's three columns, the same on every row.
     rows = list(csv.reader(io.StringIO(trajectory.to_csv_text())))
     header = rows[0]
-    assert header.index("obstacle9999_heading") == len(header) - 1
+    assert header.index("obstacle9999_heading") == header.index("command_index") - 1  # the program's come last
     k = header.index("post_x")
     assert [float(r[k]) for r in rows[1:]] == [-1.6 / 0.0254] * 11
-    assert len({tuple(r[k:]) for r in rows[1:]}) == 1
+    assert len({tuple(r[k:header.index("command_index")]) for r in rows[1:]}) == 1
 
 
 def test_a_static_obstacle_is_found_by_expectations_and_the_renderer_beside_a_moving_one():
