@@ -284,7 +284,13 @@ class DriveCommand:
 
 @dataclass(frozen=True, slots=True)
 class GotoCommand:
-    """Drive to a field pose with feedback; ends within tolerance or at `timeout` seconds."""
+    """Drive to a pose with feedback; ends within tolerance or at `timeout` seconds.
+
+    With `frame="field"` (x, y, heading) is a field pose; with `frame="robot"` it is
+    relative to the pose where the command starts: x forward, y to the left, heading a
+    turn from the heading there. `max_speed` (m/s, None: no limit) caps the linear speed
+    the feedback asks for.
+    """
 
     x: float
     y: float
@@ -292,6 +298,8 @@ class GotoCommand:
     timeout: float = 5.0
     position_tolerance: float = 0.5 * INCH
     heading_tolerance: float = math.radians(2.0)
+    frame: Literal["field", "robot"] = "field"
+    max_speed: float | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -416,6 +424,9 @@ class ScenarioConfig:
     gamepad: tuple[GamepadEvent, ...] = ()
     render: RenderConfig = dc_field(default_factory=RenderConfig)
     expect: tuple[Expectation, ...] = ()
+    settle: bool = False
+    """Run on at zero power after the end until the robot is still (`sandbox.outcomes`),
+    for at most `SETTLE_LIMIT` s, so "end" checks a resting robot."""
 
     @property
     def timeline_end(self) -> float:
@@ -428,5 +439,7 @@ class ScenarioConfig:
         `duration` the simulation stops when the last command finishes, which may be
         earlier when a goto reaches its tolerance."""
         if self.duration is not None:
-            return float(self.duration)
-        return PROGRAM_SECONDS if self.program is not None else self.timeline_end
+            end = float(self.duration)
+        else:
+            end = PROGRAM_SECONDS if self.program is not None else self.timeline_end
+        return end + SETTLE_LIMIT if self.settle else end

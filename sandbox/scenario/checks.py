@@ -149,7 +149,7 @@ def config_problems(
             add(("robot", "start"), f"the robot's {length(robot.length)} x {length(robot.width)} footprint, turned to its "
                 f"heading, reaches outside the field (walls at ±{length(half)}) (got {start_got})", CROSS)  # fmt: skip
         for i, c in enumerate(cfg.commands if "commands" not in skip else ()):
-            if isinstance(c, GotoCommand) and max(abs(c.x), abs(c.y)) > half:
+            if isinstance(c, GotoCommand) and c.frame == "field" and max(abs(c.x), abs(c.y)) > half:
                 add(("commands", i, "goto"), f"target lies outside the field (walls at ±{length(half)}) (got {xy(c.x, c.y)})", CROSS)
     for k, ob in enumerate(cfg.field.obstacles if "robot" not in skip else ()):
         kind, geom = outline(ob)
@@ -169,9 +169,15 @@ def config_problems(
         loc = ("expect", at("expect", k))
         if "expect.at" not in skip and expect_at_problem(e.at, end):
             add((*loc, "at"), expect_at_problem(e.at, end))
-        if not e.targets:
+        if not e.targets and e.reached is None:
             add(loc, "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
-                "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading", (*loc, LAST))  # fmt: skip
+                "a point's <name>_robot_x/_y, an obstacle's <name>_x/_y/_heading or reached", (*loc, LAST))  # fmt: skip
+        if e.command is not None and "commands" not in skip:
+            problem = reached_command_problem(cfg, e)
+            if problem:
+                add((*loc, "command"), problem)
+        elif e.reached is not None and "commands" not in skip and not any(isinstance(c, GotoCommand) for c in cfg.commands):
+            add((*loc, "reached"), f"checks how gotos ended, but the timeline has no goto (got {show(e.reached)})")
     return out
 
 
@@ -200,6 +206,17 @@ def work_problems(cfg: ScenarioConfig) -> list[tuple[tuple[Any, ...], str, tuple
                     f"{rows * values:.3g} numbers, over the budget of {MAX_RECORDED:.3g}: shorten it, lower control_hz or "
                     "track fewer points", CROSS))  # fmt: skip
     return out
+
+
+def reached_command_problem(cfg: ScenarioConfig, e) -> str | None:
+    """Why an [[expect]]'s `command` cannot be checked, or None."""
+    if e.reached is None:
+        return f"needs reached = true or false beside it (got {e.command})"
+    if e.command >= len(cfg.commands) or not isinstance(cfg.commands[e.command], GotoCommand):
+        gotos = [str(i) for i, c in enumerate(cfg.commands) if isinstance(c, GotoCommand)]
+        which = f"one of {', '.join(gotos)}" if gotos else "none: the timeline has no goto"
+        return f"must be the index of a goto in [[commands]] ({which}) (got {e.command})"
+    return None
 
 
 def run_end(cfg: ScenarioConfig, skip: Iterable[str] = ()) -> float:

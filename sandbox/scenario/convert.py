@@ -96,8 +96,10 @@ def _command(cmd: Any, u: c.Units) -> c.Command:
     a, d = cmd.goto, c.GotoCommand(0.0, 0.0, 0.0)
     timeout = cmd.timeout if cmd.timeout is not None else a.timeout
     position, heading = _tolerance(u, cmd.tolerance if cmd.tolerance is not None else a.tolerance, d.position_tolerance, d.heading_tolerance)
+    max_speed = cmd.max_speed if cmd.max_speed is not None else a.max_speed
     return c.GotoCommand(**{k: v for k, v in _pose(a, u).items()}, timeout=d.timeout if timeout is None else timeout, position_tolerance=position,
-                         heading_tolerance=heading)  # fmt: skip
+                         heading_tolerance=heading, frame=cmd.frame or a.frame or d.frame,
+                         max_speed=None if max_speed is None else u.length_to_si(max_speed))  # fmt: skip
 
 
 def _render(r: m.Render) -> c.RenderConfig:
@@ -119,7 +121,8 @@ def _expect(e: m.Expect, u: c.Units, keys: tuple[str, ...]) -> c.Expectation:
         (k, u.length_to_si(values[k]) if m.quantity_kind(k) in ("length", "speed") else u.angle_to_si(values[k]))
         for k in keys if k in values
     )  # fmt: skip
-    return c.Expectation(at=e.at if e.at == "end" else float(e.at), targets=targets, position=position, heading=heading)
+    return c.Expectation(at=e.at if e.at == "end" else float(e.at), targets=targets, position=position, heading=heading,
+                         reached=e.reached, command=e.command)
 
 
 def to_config(s: m.Scenario, source: str, name: str, obstacle_names: Iterable[str] = ()) -> c.ScenarioConfig:
@@ -135,7 +138,7 @@ def to_config(s: m.Scenario, source: str, name: str, obstacle_names: Iterable[st
         units=u, sim=c.SimConfig(**sim), robot=_robot(s.robot, u), points=points,
         field=c.FieldConfig(**_si(s.field, c.FieldConfig(), u), obstacles=tuple(_obstacle(o, u) for o in s.field.obstacles)),
         commands=tuple(_command(x, u) for x in s.commands), render=_render(s.render),
-        expect=tuple(_expect(e, u, keys) for e in s.expect),
+        expect=tuple(_expect(e, u, keys) for e in s.expect), settle=s.settle,
     )  # fmt: skip
 
 

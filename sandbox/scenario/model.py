@@ -18,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, Validatio
 from pydantic_core import core_schema
 
 from sandbox.checks import bounds_text, fmt_number, number_problem
-from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS, Units
+from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS, SETTLE_LIMIT, Units
 from sandbox.scenario.problems import LAST, choice_message, issue, issues, show, suggest
 
 PLAIN_NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
@@ -135,6 +135,7 @@ Number = Annotated[float, Num()]
 Coord = Annotated[float, Num(kind="length")]
 Vertex = Annotated[float, Num(kind="length", sane=(-1000.0, 1000.0))]
 Angle = Annotated[float, Num(kind="angle")]
+Speed = Annotated[float, Num(gt=0, kind="length")]  # length per second: converts as a length
 Seconds = Annotated[float, Num(gt=0, unit="s", sane=(None, MAX_SECONDS))]
 Power = Annotated[float, Num(ge=-1, le=1)]
 Rate = Annotated[float, Num(gt=0, le=100_000, unit="Hz", sane=(1.0, None))]
@@ -316,7 +317,7 @@ ACTIONS = ("power", "drive", "goto", "wait")
 
 
 class _Command(Table):
-    _keys: ClassVar = ("power", "drive", "goto", "wait", "duration", "frame", "timeout", "tolerance")
+    _keys: ClassVar = ("power", "drive", "goto", "wait", "duration", "frame", "timeout", "tolerance", "max_speed")
     _mods: ClassVar[tuple[str, ...]] = ()
 
     @classmethod
@@ -376,18 +377,22 @@ class DriveCommand(_Command):
 
 class GotoAction(Table):
     _inline = True
-    x: Coord = F(..., "Target x, field frame")
-    y: Coord = F(..., "Target y, field frame")
+    x: Coord = F(..., "Target x, in the goto's frame")
+    y: Coord = F(..., "Target y, in the goto's frame")
     heading: Angle = F(..., "Target heading")
     timeout: Seconds = F(None, "Give up after (or beside goto)")
     tolerance: Annotated[Tolerance, _tolerance(False)] = F(None, "Done within (or beside goto)")
+    frame: choice("field", "robot") = F(None, '"field" or "robot" (or beside goto)')  # type: ignore[valid-type]
+    max_speed: Speed = F(None, "Speed limit, length per second (or beside goto)")
 
 
 class GotoCommand(_Command):
-    goto: Annotated[GotoAction, _inline("must be an inline table { x, y, heading }")] = F(..., "Drive to a field pose with feedback")
+    goto: Annotated[GotoAction, _inline("must be an inline table { x, y, heading }")] = F(..., "Drive to a pose with feedback (see frame)")
     timeout: Seconds = F(None, "Give up after [5 s]")
     tolerance: Annotated[Tolerance, _tolerance(False)] = F(None, "Done within: { position, heading }, or a number (position) [0.5 in, 2 deg]")  # noqa: E501
-    _mods = ("timeout", "tolerance")
+    frame: choice("field", "robot") = F(None, '"field" (x, y, heading a field pose) or "robot" (from the pose where the goto starts: x forward, y left, heading a turn) ["field"]')  # type: ignore[valid-type]  # noqa: E501
+    max_speed: Speed = F(None, "Top linear speed the feedback may ask for, per second [none: up to full power]")
+    _mods = ("timeout", "tolerance", "frame", "max_speed")
 
 
 class WaitCommand(_Command):
@@ -408,7 +413,7 @@ def _one_action(v):
     if len(found) != 1:
         return issues([*_unknown(v, _Command._keys, "commands"), ((), f"needs exactly one of power, drive, goto, wait (got {', '.join(found) or 'none'})")])  # noqa: E501
     # A command's modifiers may sit beside the action or in its inline table, not both.
-    inner, mods = v[found[0]], {"drive": ("duration", "frame"), "goto": ("timeout", "tolerance")}.get(found[0], ())
+    inner, mods = v[found[0]], {"drive": ("duration", "frame"), "goto": GotoCommand._mods}.get(found[0], ())
     twice = [m for m in mods if isinstance(inner, Mapping) and m in inner and m in v]
     return issue("given twice: here and as {ref}; keep one", at=(found[0], twice[0]), refer=(2, (twice[0],))) if twice else None
 
@@ -537,6 +542,9 @@ class Expect(Table):
     odo_x: Coord = F(None, "Wheel odometry's x estimate")
     odo_y: Coord = F(None, "Wheel odometry's y estimate")
     odo_heading: Angle = F(None, "Wheel odometry's heading estimate")
+    reached: bool = F(None, 'true: the gotos checked reached their targets before their timeouts; false: they did not. '
+                      'Which: `command`, else every goto that ended by `at` (at "end": every goto)')
+    command: Annotated[int, Num(integer=True, ge=0)] = F(None, "With `reached`: the index in [[commands]] of the goto to check")
 
     @model_validator(mode="wrap")
     @classmethod
@@ -546,10 +554,10 @@ class Expect(Table):
         if not isinstance(data, Mapping):
             return handler(data)
         unknown = [k for k in data if k not in cls.model_fields and k not in keys]
-        found = _unknown({k: data[k] for k in unknown}, ("at", "tolerance", *keys), "expect")
-        if not any(k in keys for k in data):
+        found = _unknown({k: data[k] for k in unknown}, ("at", "tolerance", "reached", "command", *keys), "expect")
+        if not any(k in keys or k == "reached" for k in data):
             found.append(((LAST,), "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
-                          "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading"))  # fmt: skip
+                          "a point's <name>_robot_x/_y, an obstacle's <name>_x/_y/_heading or reached"))  # fmt: skip
         try:
             out = handler({k: v for k, v in data.items() if k not in unknown})
         except ValidationError as err:
@@ -576,5 +584,6 @@ class Scenario(Table):
     points: list[Point] = F([], "Field points followed in the robot (and camera) frame every tick")
     commands: list[Command] = F([], "The timeline: each entry exactly one of power, drive, goto, wait")
     duration: Seconds = F(None, "Seconds to simulate [the end of the timeline]")
+    settle: bool = F(False, f'Run on at zero power after the end until the robot is still, at most {SETTLE_LIMIT:g} s, so "end" checks a resting robot')  # noqa: E501
     render: Render = F(Render(), "What to draw and export")
     expect: list[Expect] = F([], "What the run must show: at a time, any of the quantities, within tolerance")

@@ -5,11 +5,14 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 
 import pytest
 
 from sandbox.cli import main
-from sandbox.expect import evaluate_expectations, expectation_problems, final_state
+from sandbox.config import INCH
+from sandbox.expect import evaluate_expectations, expectation_problems, final_state, format_table, summary_dict
+from sandbox.outcomes import CommandOutcome
 from sandbox.scenario import ScenarioError, load_scenario_text
 from sandbox.testing import assert_expectations, simulate
 
@@ -68,6 +71,95 @@ def test_run_and_check_report_an_expectation_past_the_end_with_exit_2(tmp_path, 
 
 
 # ----------------------------------------------------------------------------- item 7: reached
+
+
+TWO_GOTOS = """
+[[commands]]
+goto = { x = 0, y = 0, heading = 0 }
+timeout = 1
+[[commands]]
+wait = 0.5
+[[commands]]
+goto = { x = 0, y = 0, heading = 0 }
+timeout = 1
+tolerance = 0.25
+"""
+
+
+def _with_outcomes(text: str, *outcomes: CommandOutcome):
+    """A real (short) run, its outcomes replaced by hand-made ones: the expectation side alone."""
+    trajectory = _run("duration = 3\n" + text)
+    return replace(trajectory, outcomes=outcomes)
+
+
+REACHED = CommandOutcome(0, "goto", 0.0, 0.8, "reached", (0.0, 0.0, 0.0), 0.2 * INCH, math.radians(-1.0))
+TIMED_OUT = CommandOutcome(2, "goto", 1.3, 2.3, "timed out", (0.0, 0.0, 0.0), 3 * INCH, math.radians(4.5))
+
+
+def test_reached_true_checks_every_goto_and_reports_the_distance_left():
+    trajectory = _with_outcomes(TWO_GOTOS + "[[expect]]\nreached = true\n", REACHED,
+                                CommandOutcome(1, "wait", 0.8, 1.3, "done"), TIMED_OUT)
+    first, second = evaluate_expectations(trajectory)
+    assert (first.command, first.passed, first.status) == (0, True, "reached at 0.8 s, 1 deg off in heading")
+    assert first.error == pytest.approx(0.2) and first.tolerance == 0.5  # inches: the goto's own tolerance
+    assert (second.command, second.passed) == (2, False)
+    assert second.status == "timed out at 2.3 s, 4.5 deg off in heading"
+    assert second.error == pytest.approx(3.0) and second.tolerance == 0.25
+    table = format_table([("demo", r) for r in (first, second)])
+    row = " ".join(table.splitlines()[2].split())
+    assert row == "demo expect[0] commands[2] reached @ end reached timed out at 2.3 s, 4.5 deg off in heading 3 left (tol 0.25) in FAIL"
+    summary = summary_dict(trajectory, [first, second])
+    assert summary["expectations"][1]["status"] == "timed out at 2.3 s, 4.5 deg off in heading"
+    assert summary["expectations"][1]["expected"] is True and summary["expectations"][1]["measured"] is False
+    assert summary["commands"][2] == {"command": 2, "kind": "goto", "start": 1.3, "end": 2.3, "status": "timed out",
+                                      "target": {"x": 0.0, "y": 0.0, "heading": 0.0},
+                                      "position_error": pytest.approx(3.0), "heading_error": pytest.approx(4.5)}
+    assert summary["commands"][1] == {"command": 1, "kind": "wait", "start": 0.8, "end": 1.3, "status": "done"}
+
+
+def test_reached_false_on_one_command_requires_its_timeout():
+    trajectory = _with_outcomes(TWO_GOTOS + "[[expect]]\ncommand = 2\nreached = false\n[[expect]]\ncommand = 0\nreached = false\n",
+                                REACHED, TIMED_OUT)
+    timed_out, reached = evaluate_expectations(trajectory)
+    assert (timed_out.command, timed_out.passed) == (2, True)
+    assert (reached.command, reached.passed) == (0, False)
+    assert all(not r.updatable for r in (timed_out, reached))  # `check --update` leaves requirements alone
+
+
+def test_reached_at_a_time_checks_the_gotos_ended_by_then():
+    # At 1 s only commands[0] has ended (at 0.8 s); commands[2] is still running, so a
+    # check on it by number reads "still running".
+    text = TWO_GOTOS + "[[expect]]\nat = 1\nreached = true\n[[expect]]\nat = 1\ncommand = 2\nreached = true\n"
+    trajectory = _with_outcomes(text, REACHED, TIMED_OUT)
+    by_all, by_number = evaluate_expectations(trajectory)
+    assert (by_all.command, by_all.passed) == (0, True)
+    assert (by_number.command, by_number.passed, by_number.status) == (2, False, "still running at 1 s")
+
+
+def test_a_goto_that_never_ran_has_not_reached():
+    trajectory = _with_outcomes(TWO_GOTOS + "[[expect]]\nreached = true\n", REACHED)
+    _, never = evaluate_expectations(trajectory)
+    assert (never.command, never.passed) == (2, False)
+    assert never.status == "never ran (the run ended at 3 s)"
+
+
+@pytest.mark.parametrize(
+    "expect, message",
+    [
+        ("command = 1\nreached = true", "expect[0].command: must be the index of a goto in [[commands]] (one of 0, 2) (got 1)"),
+        ("command = 0\nx = 1", "expect[0].command: needs reached = true or false beside it (got 0)"),
+        ("reached = 1", "expect[0].reached: must be true or false (got 1)"),
+    ],
+)
+def test_reached_keys_are_checked_at_load(expect, message):
+    with pytest.raises(ScenarioError) as err:
+        load_scenario_text(TWO_GOTOS + "[[expect]]\n" + expect + "\n", source="demo.toml")
+    assert str(err.value) == f"demo.toml: {message}"
+
+
+def test_reached_needs_a_goto_in_the_timeline():
+    with pytest.raises(ScenarioError, match=r"expect\[0\]\.reached: checks how gotos ended, but the timeline has no goto"):
+        load_scenario_text("[[commands]]\nwait = 1\n[[expect]]\nreached = true\n", source="demo.toml")
 
 
 # ----------------------------------------------------------------------------- item 9: still at the end

@@ -307,7 +307,7 @@ CMD = "\n[[commands]]\nwait = 1\n"
         pytest.param(
             "colour = 1" + CMD,
             ["demo.toml: colour: unknown key; valid keys here: commands, description, duration, expect, field, name, "
-             "points, render, robot, seed, sim, units (got 1)"],
+             "points, render, robot, seed, settle, sim, units (got 1)"],
             id="unknown-key-no-near-match",
         ),  # fmt: skip
         pytest.param(
@@ -409,7 +409,7 @@ CMD = "\n[[commands]]\nwait = 1\n"
             ["demo.toml: expect[0].p_robot_z: unknown key; did you mean 'p_robot_y'? (got 1)",
              "demo.toml: expect[0].at: must be within the run, [0, 1] s (got 3)",
              "demo.toml: expect[0]: names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
-             "a point's <name>_robot_x/_y or an obstacle's <name>_x/_y/_heading"],
+             "a point's <name>_robot_x/_y, an obstacle's <name>_x/_y/_heading or reached"],
             id="expect",
         ),  # fmt: skip
         pytest.param(
@@ -511,7 +511,7 @@ def test_bundled_scenarios_all_validate():
         ),
         pytest.param(
             "[[commands]]\ngoto = { x = 1, y = 1, heading = 0 }\nduration = 2\n",
-            ["demo.toml: commands[0].duration: does not apply to a goto command (it takes timeout, tolerance) (got 2)"],
+            ["demo.toml: commands[0].duration: does not apply to a goto command (it takes timeout, tolerance, frame, max_speed) (got 2)"],
             id="modifier-of-another-action-goto",
         ),
         pytest.param(
