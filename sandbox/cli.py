@@ -300,7 +300,7 @@ def format_final(config: ScenarioConfig, final: dict[str, Any]) -> str:
     if final.get("still", True):
         return line
     # "end" is where the run stopped, not where the robot came to rest: say so.
-    hint = "" if config.settle else "; settle = true runs on until it stops"
+    hint = " after settling" if config.settle else "; settle = true runs on until it stops"
     return f"{line}; still moving at {_fmt(final['speed'])} {u.length}/s{hint}"
 
 

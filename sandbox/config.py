@@ -396,8 +396,8 @@ class Expectation:
     reached: bool | None = None
     """True: the gotos checked reached their targets; False: they did not (timed out or
     were cut short); None: not checked. Which gotos: `command` (an index into the
-    commands), else every goto that ended by `at` (at "end": every goto of the timeline)."""
-    command: int | None = None
+    commands; the file may give one or an array), else every goto that ended by `at` (at "end": every goto of the timeline)."""
+    command: tuple[int, ...] | None = None
 
 
 @dataclass(frozen=True, slots=True)

@@ -214,7 +214,7 @@ def _reached_results(trajectory: Trajectory, index: int, ex, time: float) -> lis
     by_index = {o.index: o for o in trajectory.outcomes}
     gotos = [k for k, c in enumerate(cfg.commands) if isinstance(c, GotoCommand)]
     if ex.command is not None:
-        chosen = [ex.command]
+        chosen = list(ex.command)
     elif ex.at == "end":
         chosen = gotos
     else:

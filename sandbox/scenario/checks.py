@@ -210,12 +210,14 @@ def work_problems(cfg: ScenarioConfig) -> list[tuple[tuple[Any, ...], str, tuple
 
 def reached_command_problem(cfg: ScenarioConfig, e) -> str | None:
     """Why an [[expect]]'s `command` cannot be checked, or None."""
+    shown = e.command[0] if len(e.command) == 1 else list(e.command)
     if e.reached is None:
-        return f"needs reached = true or false beside it (got {e.command})"
-    if e.command >= len(cfg.commands) or not isinstance(cfg.commands[e.command], GotoCommand):
-        gotos = [str(i) for i, c in enumerate(cfg.commands) if isinstance(c, GotoCommand)]
-        which = f"one of {', '.join(gotos)}" if gotos else "none: the timeline has no goto"
-        return f"must be the index of a goto in [[commands]] ({which}) (got {e.command})"
+        return f"needs reached = true or false beside it (got {show(shown)})"
+    for k in e.command:
+        if k >= len(cfg.commands) or not isinstance(cfg.commands[k], GotoCommand):
+            gotos = [str(i) for i, c in enumerate(cfg.commands) if isinstance(c, GotoCommand)]
+            which = f"one of {', '.join(gotos)}" if gotos else "none: the timeline has no goto"
+            return f"must name gotos in [[commands]] ({which}); commands[{k}] is not one (got {show(shown)})"
     return None
 
 

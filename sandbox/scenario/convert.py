@@ -122,7 +122,7 @@ def _expect(e: m.Expect, u: c.Units, keys: tuple[str, ...]) -> c.Expectation:
         for k in keys if k in values
     )  # fmt: skip
     return c.Expectation(at=e.at if e.at == "end" else float(e.at), targets=targets, position=position, heading=heading,
-                         reached=e.reached, command=e.command)
+                         reached=e.reached, command=None if e.command is None else tuple(e.command if isinstance(e.command, list) else [e.command]))
 
 
 def to_config(s: m.Scenario, source: str, name: str, obstacle_names: Iterable[str] = ()) -> c.ScenarioConfig:

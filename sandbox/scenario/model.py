@@ -476,6 +476,14 @@ def _width(v):
 
 
 TIME_OR_END = {"anyOf": [{"type": "number", "minimum": 0}, {"const": "end"}]}
+COMMAND_INDICES = {"anyOf": [{"type": "integer", "minimum": 0}, {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1}]}
+
+
+def _command_indices(v):
+    items = v if isinstance(v, list) else [v]
+    if not items or any(isinstance(i, bool) or not isinstance(i, int) or i < 0 for i in items):
+        return "must be a command's index (a whole number >= 0) or a non-empty array of them"
+    return "names a command twice" if len(set(items)) < len(items) else None
 
 
 class Render(Table):
@@ -544,7 +552,7 @@ class Expect(Table):
     odo_heading: Angle = F(None, "Wheel odometry's heading estimate")
     reached: bool = F(None, 'true: the gotos checked reached their targets before their timeouts; false: they did not. '
                       'Which: `command`, else every goto that ended by `at` (at "end": every goto)')
-    command: Annotated[int, Num(integer=True, ge=0)] = F(None, "With `reached`: the index in [[commands]] of the goto to check")
+    command: Annotated[Any, Check(_command_indices, schema=COMMAND_INDICES)] = F(None, "With `reached`: the index in [[commands]] of the goto to check, or an array of them")  # noqa: E501
 
     @model_validator(mode="wrap")
     @classmethod

@@ -10,9 +10,9 @@ from dataclasses import replace
 import pytest
 
 from sandbox.cli import main
-from sandbox.config import INCH
+from sandbox.config import INCH, SETTLE_LIMIT
 from sandbox.expect import evaluate_expectations, expectation_problems, final_state, format_table, summary_dict
-from sandbox.outcomes import CommandOutcome
+from sandbox.outcomes import CommandOutcome, is_still
 from sandbox.scenario import ScenarioError, load_scenario_text
 from sandbox.testing import assert_expectations, simulate
 
@@ -146,7 +146,10 @@ def test_a_goto_that_never_ran_has_not_reached():
 @pytest.mark.parametrize(
     "expect, message",
     [
-        ("command = 1\nreached = true", "expect[0].command: must be the index of a goto in [[commands]] (one of 0, 2) (got 1)"),
+        ("command = 1\nreached = true", "expect[0].command: must name gotos in [[commands]] (one of 0, 2); commands[1] is not one (got 1)"),
+        ("command = [0, 1]\nreached = true", "expect[0].command: must name gotos in [[commands]] (one of 0, 2); commands[1] is not one (got [0, 1])"),
+        ("command = [0, 0]\nreached = true", 'expect[0].command: names a command twice (got [0, 0])'),
+        ("command = -1\nreached = true", "expect[0].command: must be a command's index (a whole number >= 0) or a non-empty array of them (got -1)"),
         ("command = 0\nx = 1", "expect[0].command: needs reached = true or false beside it (got 0)"),
         ("reached = 1", "expect[0].reached: must be true or false (got 1)"),
     ],
@@ -189,3 +192,117 @@ def test_the_cli_line_gives_the_final_speed_only_when_the_robot_still_moves(tmp_
     resting.write_text("[[commands]]\nwait = 0.5\n")
     assert main(["run", str(resting), "--out", str(tmp_path / "b"), "--no-video", "--quiet"]) == 0
     assert "still moving" not in capsys.readouterr().out
+
+
+# ----------------------------------------------------------------------------- the control side
+
+# The strafer's top speed is r w_free = 0.048 m * (312 rpm = 32.67 rad/s) = 1.568 m/s = 61.7 in/s.
+TOP_SPEED_IN = 0.048 * 312 * 2 * math.pi / 60 / INCH
+
+
+def test_a_goto_given_too_little_time_times_out_and_says_so(tmp_path, capsys):
+    # 48 in in 0.5 s would need 96 in/s; at most 61.7 in/s covers 30.9 in, so at least
+    # 17.1 in are left when the timeout (tick 25 at 50 Hz, physics step 120 of 240 Hz) ends it.
+    text = "[[commands]]\ngoto = { x = 48, y = 0, heading = 0 }\ntimeout = 0.5\n"
+    (outcome,) = _run(text).outcomes
+    assert (outcome.index, outcome.kind, outcome.status, outcome.start, outcome.end) == (0, "goto", "timed out", 0.0, 0.5)
+    assert outcome.target == pytest.approx((48 * INCH, 0.0, 0.0), abs=1e-12)
+    assert 48 - 0.5 * TOP_SPEED_IN <= outcome.position_error / INCH < 48
+    path = tmp_path / "short.toml"
+    path.write_text(text + "[[expect]]\ncommand = 0\nreached = false\n")
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--no-video", "--quiet"]) == 0
+    left = f"{outcome.position_error / INCH:.3f}".rstrip("0").rstrip(".")
+    warning = (f"sandbox: warning: short: commands[0]: goto (x = 48 in, y = 0 in, heading = 0 deg) timed out at 0.5 s, "
+               f"{left} in and 0 deg from its target")  # fmt: skip
+    assert warning in capsys.readouterr().err.splitlines()
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert summary["commands"][0]["status"] == "timed out" and summary["commands"][0]["end"] == 0.5
+    assert summary["commands"][0]["position_error"] == pytest.approx(outcome.position_error / INCH)
+    assert main(["check", str(path)]) == 0
+    assert warning in capsys.readouterr().err.splitlines()
+
+
+def test_a_duration_cuts_a_goto_short():
+    (outcome,) = _run("duration = 1\n[[commands]]\ngoto = { x = 48, y = 0, heading = 0 }\ntimeout = 5\n").outcomes
+    assert (outcome.status, outcome.end) == ("cut short", 1.0)
+
+
+def test_a_robot_frame_goto_is_relative_to_where_it_starts():
+    # From (10, 20) heading 90: robot x is field +y, so 24 in forward is (10, 44), and a
+    # turn of -90 deg from 90 deg is heading 0.
+    trajectory = _run("[robot]\nstart = { x = 10, y = 20, heading = 90 }\n"
+                      '[[commands]]\ngoto = { x = 24, y = 0, heading = -90, frame = "robot" }\ntimeout = 3\n')  # fmt: skip
+    (outcome,) = trajectory.outcomes
+    assert outcome.status == "reached"
+    assert outcome.target == pytest.approx((10 * INCH, 44 * INCH, 0.0), abs=1e-12)
+    x, y, heading = trajectory.pose[-1]
+    assert math.hypot(x / INCH - 10, y / INCH - 44) <= 0.5 and abs(math.degrees(heading)) <= 2
+
+
+def test_forward_then_turn_in_the_robot_frame():
+    # "48 in forward, then turn 90": the second target is the pose where the first goto
+    # ended (row of its end tick), turned a quarter turn on the spot.
+    trajectory = _run("[robot]\nstart = { x = -48, y = 0, heading = 0 }\n"
+                      '[[commands]]\ngoto = { x = 48, y = 0, heading = 0, frame = "robot" }\ntimeout = 3\n'
+                      '[[commands]]\ngoto = { x = 0, y = 0, heading = 90, frame = "robot" }\ntimeout = 3\n')  # fmt: skip
+    forward, turn = trajectory.outcomes
+    assert forward.target == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)
+    assert (forward.status, turn.status, turn.start) == ("reached", "reached", forward.end)
+    row = int(round(forward.end * 50))
+    x, y, heading = trajectory.pose[row]
+    assert turn.target == pytest.approx((x, y, heading + math.pi / 2), abs=1e-15)
+
+
+def test_max_speed_caps_the_speed_and_so_sets_the_time():
+    # The cap is on the speed the feedback asks for; power p drives the robot towards p
+    # times the free speed, so it approaches 20 in/s from below and 48 in take >= 2.4 s.
+    trajectory = _run("[[commands]]\ngoto = { x = 48, y = 0, heading = 0 }\nmax_speed = 20\ntimeout = 6\n")
+    speeds = [math.hypot(vx, vy) / INCH for vx, vy, _ in trajectory.twist]
+    assert 19.5 < max(speeds) <= 20 * (1 + 1e-9)
+    (outcome,) = trajectory.outcomes
+    assert outcome.status == "reached" and outcome.end >= 48 / 20
+
+
+@pytest.mark.parametrize("zero_power", ["brake", "float"])
+def test_settle_runs_on_at_zero_power_until_the_robot_is_still(zero_power):
+    text = f'[robot]\nzero_power = "{zero_power}"\n[[commands]]\npower = [1, 1, 1, 1]\nduration = 0.5\n'
+    moving, settled = _run(text), _run("settle = true\n" + text)
+    assert not is_still(moving.twist[-1]) and float(moving.t[-1]) == 0.5
+    # Bit for bit the same run up to the end, then zero power until the first still tick.
+    assert (settled.pose[:len(moving)] == moving.pose).all()
+    assert 0.5 < float(settled.t[-1]) <= 0.5 + SETTLE_LIMIT
+    assert is_still(settled.twist[-1]) and not is_still(settled.twist[-2])
+    assert (settled.powers[len(moving):] == 0).all()
+    assert final_state(settled)["still"] is True
+
+
+def test_settle_stops_at_its_limit_and_the_cli_says_the_robot_still_moves(tmp_path, capsys, monkeypatch):
+    # With the limit cut to 0.1 s (5 ticks), a robot at full speed cannot stop in time:
+    # the run ends 0.1 s after the duration, still moving, and the line says so.
+    import sandbox.simulation
+
+    monkeypatch.setattr(sandbox.simulation, "SETTLE_LIMIT", 0.1)
+    text = "settle = true\nduration = 0.5\n[[commands]]\npower = [1, 1, 1, 1]\nduration = 5\n"
+    trajectory = _run(text)
+    assert trajectory.outcomes[0].status == "cut short" and trajectory.outcomes[0].end == 0.5
+    assert float(trajectory.t[-1]) == pytest.approx(0.6, abs=1e-12) and not is_still(trajectory.twist[-1])
+    path = tmp_path / "limit.toml"
+    path.write_text(text)
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--no-video", "--quiet"]) == 0
+    assert " in/s after settling" in capsys.readouterr().out
+
+
+def test_the_bundled_goto_outcomes_scenario_ends_as_its_comments_derive():
+    from sandbox.scenario import load_scenario
+
+    trajectory = simulate(load_scenario("goto-outcomes"))
+    forward, turn, hurried, limited = trajectory.outcomes
+    assert [o.status for o in trajectory.outcomes] == ["reached", "reached", "timed out", "reached"]
+    assert forward.target == pytest.approx((0.0, -24 * INCH, 0.0), abs=1e-12)  # 48 in ahead of (-48, -24)
+    assert turn.target[2] == pytest.approx(forward.target[2] + math.pi / 2, abs=math.radians(2))
+    assert hurried.end - hurried.start == pytest.approx(0.5, abs=0.011)  # the tick nearest its nominal end
+    assert hurried.position_error / INCH >= 72 - 1 - 0.5 * TOP_SPEED_IN
+    # What the hurried goto left, at no more than 24 in/s.
+    assert limited.end - limited.start >= (hurried.position_error - limited.position_error) / (24 * INCH)
+    assert final_state(trajectory)["still"] is True
+    assert_expectations(trajectory)
