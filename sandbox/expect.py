@@ -136,8 +136,10 @@ _AFTER_END = 1e-9
 """s: an `at` this far past the last row is round-off in the file's number, not past the end."""
 
 
-def _past_end(at, end: float) -> bool:
-    return at != "end" and float(at) > end + _AFTER_END
+def _past_end(at, end: float, physics_hz: float) -> bool:
+    # Rows sit on physics steps, up to half a step from their tick's nominal time
+    # (`sandbox.simulation`): a time within that of the last row reads the last row.
+    return at != "end" and float(at) > end + 0.5 / physics_hz + _AFTER_END
 
 
 def expectation_problems(trajectory: Trajectory) -> list[Problem]:
@@ -156,7 +158,7 @@ def expectation_problems(trajectory: Trajectory) -> list[Problem]:
         Problem(cfg.source, f"expect[{k}].at", f"must be within the run, which ended at {_num(end)} s when its last "
                 f'command finished (a goto ends once it reaches its target); check at "end", or set a duration '
                 f"(got {_num(float(ex.at))})")  # fmt: skip
-        for k, ex in enumerate(cfg.expect) if _past_end(ex.at, end)
+        for k, ex in enumerate(cfg.expect) if _past_end(ex.at, end, cfg.sim.physics_hz)
     ]
 
 
@@ -175,7 +177,7 @@ def evaluate_expectations(trajectory: Trajectory, *, past_end: str = "raise") ->
         raise ScenarioError(expectation_problems(trajectory))
     results = []
     for index, ex in enumerate(cfg.expect):
-        if _past_end(ex.at, end):
+        if _past_end(ex.at, end, cfg.sim.physics_hz):
             continue
         time = end if ex.at == "end" else float(ex.at)
         if ex.reached is not None:

@@ -47,6 +47,17 @@ def test_an_expectation_after_the_actual_end_names_the_end_time():
         assert_expectations(trajectory)
 
 
+def test_an_expectation_at_the_nominal_end_reads_the_last_row_half_a_step_early():
+    # A goto timing out at 0.06 s ends at tick 3, whose row sits on physics step
+    # round(3 * 240 / 50) = round(14.4) = 14, at 14/240 = 0.0583 s: 0.06 s is within half a
+    # step (1/480 s) of it, so it is the end as the file wrote it, not a time after it.
+    trajectory = _run("[[commands]]\ngoto = { x = 48, y = 0, heading = 0 }\ntimeout = 0.06\n[[expect]]\nat = 0.06\nvy = 0\n")
+    assert float(trajectory.t[-1]) == 14 / 240
+    assert expectation_problems(trajectory) == []
+    (result,) = evaluate_expectations(trajectory)
+    assert result.passed and result.time == 14 / 240
+
+
 def test_an_expectation_past_the_longest_possible_end_is_refused_at_load():
     # 5 s of timeout is the longest this timeline can run: 5.5 s is known to be outside.
     with pytest.raises(ScenarioError, match=r"expect\[0\]\.at: must be within the run, \[0, 5\] s \(got 5.5\)"):
@@ -306,3 +317,21 @@ def test_the_bundled_goto_outcomes_scenario_ends_as_its_comments_derive():
     assert limited.end - limited.start >= (hurried.position_error - limited.position_error) / (24 * INCH)
     assert final_state(trajectory)["still"] is True
     assert_expectations(trajectory)
+
+
+def test_check_update_all_leaves_reached_requirements_alone(tmp_path, capsys):
+    from sandbox.scenario import bundled_scenarios
+
+    path = tmp_path / "g.toml"
+    path.write_text(bundled_scenarios()["goto-outcomes"].read_text())
+    assert main(["check", str(path), "--update-all"]) == 0
+    text = path.read_text()
+    assert "command = [0, 1, 3]\nreached = true\n" in text and "command = 2\nreached = false\n" in text
+    assert main(["check", str(path)]) == 0  # what was written still passes
+
+
+def test_outcomes_are_the_same_run_after_run():
+    from sandbox.scenario import load_scenario
+
+    config = load_scenario("goto-outcomes")
+    assert simulate(config).outcomes == simulate(config).outcomes
