@@ -9,12 +9,15 @@ Commands (from `sandbox.config`):
   scaled down together (desaturated), which keeps the direction of motion. With
   `frame="field"` the (forward, strafe) request is along field x and y and is rotated into
   the robot frame with the current heading (what an IMU gives a real robot).
-- `goto`: feedback to a field pose. The position error is expressed in the robot frame
+- `goto`: feedback to a pose: a field pose, or with `frame="robot"` one relative to the
+  pose at the tick the goto starts (x forward, y left, heading a turn), turned into a
+  field pose there once. The position error is expressed in the robot frame
   and the heading error wrapped to (-pi, pi]; the commanded twist is
-  xi_cmd = K_P * error - K_D * xi (per second, dimensionless), mixed and desaturated like
-  a drive. Since power p drives a wheel towards p * w_free, xi_cmd maps to powers through
-  H_ik / w_free. With the motors' time constant of about 0.1 s, K_P = 4 /s and K_D = 0.3
-  give a damping ratio near one. It ends when position and heading are within the
+  xi_cmd = K_P * error - K_D * xi (per second, dimensionless), its linear part capped at
+  the goto's `max_speed` if it has one, then mixed and desaturated like a drive. Since power p drives a wheel towards p * w_free, xi_cmd maps to powers through
+  H_ik / w_free, so the cap holds the robot's steady speed to `max_speed`. With the
+  motors' time constant of about 0.1 s, K_P = 4 /s and K_D = 0.3 give a damping ratio
+  near one. It ends when position and heading are within the
   command's tolerances and the robot has settled (it would take longer than
   `SETTLE_TIME` to drift out of tolerance at its current speed), or at its timeout. The
   feedback uses the true pose: the sandbox gives the robot perfect localisation, so a
@@ -23,8 +26,10 @@ Commands (from `sandbox.config`):
 
 Commands switch on control ticks: each ends at the tick nearest its nominal end (counted
 from the timeline's start, so rounding never piles up), and a timeline lands on the same
-ticks every run. Everything per tick is plain floats: it runs at 50 Hz in a loop the
-benchmark measures.
+ticks every run. How each command ended is kept (`outcomes`: the ticks it started and
+ended on, and for a goto "reached" or "timed out", its field target and the error left;
+`sandbox.outcomes` turns them into `CommandOutcome`s). Everything per tick is plain
+floats: it runs at 50 Hz in a loop the benchmark measures.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ from __future__ import annotations
 import math
 
 from kinematics import MecanumKinematics
-from kinematics.transforms import rotate_field_to_robot, wrap_angle
+from kinematics.transforms import rotate_field_to_robot, rotate_robot_to_field, wrap_angle
 from sandbox.checks import finite_number
 from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, ScenarioConfig, WaitCommand, whole_steps
 
@@ -64,7 +69,7 @@ class Controller:
     """
 
     __slots__ = ("commands", "control_hz", "_mix", "_index", "_start_time", "_end_tick", "_lengths", "_free_twist",
-                 "powers")
+                 "powers", "_target", "_started", "outcomes")
 
     def __init__(self, config: ScenarioConfig, kinematics: MecanumKinematics, free_speed: float):
         self.control_hz = float(config.sim.control_hz)
@@ -85,6 +90,13 @@ class Controller:
         self._start_time = 0.0
         self._end_tick = whole_steps(self._lengths[0], self.control_hz) if self._lengths else 0
         self.powers = (0.0, 0.0, 0.0, 0.0)
+        self._target: tuple[float, float, float] | None = None
+        """The running goto's target as a field pose (m, m, rad)."""
+        self._started = -1
+        """The tick the running command started on (-1: not yet started)."""
+        self.outcomes: list[tuple] = []
+        """(index, start tick, end tick, status, target, position error m, heading error rad)
+        per command that ended, in order; target and errors None for all but a goto."""
 
     def _check(self, command: Command, k: int, source: str) -> float:
         where = f"{source}: commands[{k}]"
@@ -94,6 +106,10 @@ class Controller:
             for name in ("timeout", "position_tolerance", "heading_tolerance"):
                 if not _finite(getattr(command, name), f"{where}.{name}") > 0:
                     raise ValueError(f"{where}.{name} must be > 0, got {getattr(command, name)!r}")
+            if command.frame not in ("field", "robot"):
+                raise ValueError(f"{where}.frame must be 'field' or 'robot', got {command.frame!r}")
+            if command.max_speed is not None and not _finite(command.max_speed, f"{where}.max_speed") > 0:
+                raise ValueError(f"{where}.max_speed must be > 0 m/s or None, got {command.max_speed!r}")
             return float(command.timeout)
         if isinstance(command, PowerCommand):
             if len(command.powers) != 4:
@@ -134,9 +150,13 @@ class Controller:
         """
         while not self.finished:
             command = self.commands[self._index]
-            error = self._error(command, pose) if isinstance(command, GotoCommand) else None
+            if self._started < 0:
+                self._start(command, tick, pose)
+            error = self._error(self._target, pose) if isinstance(command, GotoCommand) else None
             timed_out = tick >= self._end_tick
-            if timed_out or (error is not None and self._arrived(command, error, twist)):
+            arrived = error is not None and self._arrived(command, error, twist)
+            if timed_out or arrived:
+                self._end(command, tick, error, arrived)
                 self._start_time = (
                     self._start_time + self._lengths[self._index] if timed_out else tick / self.control_hz
                 )
@@ -148,6 +168,37 @@ class Controller:
             return self.powers
         self.powers = (0.0, 0.0, 0.0, 0.0)
         return self.powers
+
+    def _start(self, command: Command, tick: int, pose) -> None:
+        self._started = tick
+        if isinstance(command, GotoCommand):
+            self._target = (command.x, command.y, command.heading)
+            if command.frame == "robot":
+                # Relative to where the goto starts: fixed once, here, like a real robot's
+                # "drive 48 in forward" planned from its pose at that moment.
+                dx, dy = rotate_robot_to_field(pose[2], command.x, command.y)
+                self._target = (pose[0] + dx, pose[1] + dy, pose[2] + command.heading)
+
+    def _end(self, command: Command, tick: int, error, arrived: bool, status: str | None = None) -> None:
+        if error is None:
+            record = (self._index, self._started, tick, status or "done", None, None, None)
+        else:
+            status = status or ("reached" if arrived else "timed out")
+            record = (self._index, self._started, tick, status, self._target, math.hypot(error[0], error[1]), error[2])
+        self.outcomes.append(record)
+        self._started, self._target = -1, None
+
+    def running_outcome(self, tick: int, pose, status: str) -> tuple | None:
+        """The running command's record as `outcomes` holds them, ended at `tick` with
+        `status` ("cut short" when the run stopped, "running" for a look while it runs)."""
+        if self.finished or self._started < 0:
+            return None
+        command = self.commands[self._index]
+        error = self._error(self._target, pose) if isinstance(command, GotoCommand) else None
+        index, start, target = self._index, self._started, self._target
+        if error is None:
+            return (index, start, tick, status, None, None, None)
+        return (index, start, tick, status, target, math.hypot(error[0], error[1]), error[2])
 
     def _powers(self, command: Command, pose, twist, error) -> tuple[float, ...]:
         if isinstance(command, PowerCommand):
@@ -162,10 +213,13 @@ class Controller:
             return self._mixed(forward, strafe, command.turn)
         ex, ey, eh = error
         vmax, _, wmax = self._free_twist
-        forward = (K_P * ex - K_D * twist[0]) / vmax
-        strafe = (K_P * ey - K_D * twist[1]) / vmax
+        vx, vy = K_P * ex - K_D * twist[0], K_P * ey - K_D * twist[1]
+        cap = command.max_speed
+        if cap is not None and math.hypot(vx, vy) > cap:
+            scale = cap / math.hypot(vx, vy)  # the same direction, slower
+            vx, vy = vx * scale, vy * scale
         turn = (K_P * eh - K_D * twist[2]) / wmax
-        return self._mixed(forward, strafe, turn)
+        return self._mixed(vx / vmax, vy / vmax, turn)
 
     def _mixed(self, forward: float, strafe: float, turn: float) -> tuple[float, ...]:
         (a0, b0, c0), (a1, b1, c1), (a2, b2, c2), (a3, b3, c3) = self._mix
@@ -180,10 +234,10 @@ class Controller:
         return (p0, p1, p2, p3)
 
     @staticmethod
-    def _error(command: GotoCommand, pose) -> tuple[float, float, float]:
-        """Target minus pose: position in the robot frame (m), heading wrapped (rad)."""
-        ex, ey = rotate_field_to_robot(pose[2], command.x - pose[0], command.y - pose[1])
-        return ex, ey, wrap_angle(command.heading - pose[2])
+    def _error(target: tuple[float, float, float], pose) -> tuple[float, float, float]:
+        """Target (a field pose) minus pose: position in the robot frame (m), heading wrapped (rad)."""
+        ex, ey = rotate_field_to_robot(pose[2], target[0] - pose[0], target[1] - pose[1])
+        return ex, ey, wrap_angle(target[2] - pose[2])
 
     @staticmethod
     def _arrived(command: GotoCommand, error, twist) -> bool:

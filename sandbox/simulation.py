@@ -17,7 +17,11 @@ j_k / physics_hz. The powers chosen at a tick hold until the next. With a `durat
 the run ends after exactly round(duration * physics_hz) steps (zero power once the
 timeline is over), with a last row there if that is between ticks; without one it ends
 at the timeline's nominal end the same way, or, when the timeline has gotos (which can
-finish early), at the tick the last command finishes.
+finish early), at the tick the last command finishes. With `settle` the run then goes on
+tick by tick at zero power until the robot is still (`sandbox.outcomes.is_still`) at a
+tick, or for `SETTLE_LIMIT` seconds; those rows have command_index -1, and a command a
+`duration` cut short was cut at the run's own end, not at the settled one. How each
+command ended is `Trajectory.outcomes` (`sandbox.outcomes`).
 
 What each row holds: see `sandbox.trajectory`. Wheel speeds are the wheels' own speeds;
 `wheel_angles` are what the encoders report of the wheels' angles
@@ -58,8 +62,9 @@ from kinematics import MecanumKinematics, Pose
 from kinematics.odometry import MecanumOdometry
 from kinematics.transforms import field_to_robot_many, robot_to_camera
 from sandbox.checks import positive_number
-from sandbox.config import MAX_SECONDS, PROGRAM_SECONDS, TICK_TIMEOUT, GotoCommand, ScenarioConfig, whole_steps
+from sandbox.config import MAX_SECONDS, PROGRAM_SECONDS, SETTLE_LIMIT, TICK_TIMEOUT, GotoCommand, ScenarioConfig, whole_steps
 from sandbox.control import Controller
+from sandbox.outcomes import from_records, is_still
 from sandbox.physics.encoders import WheelEncoders
 from sandbox.physics.imu import Imu
 from sandbox.physics.pods import TrackingPods
@@ -156,6 +161,9 @@ class Simulation:
         self._tick = 0
         self._slip_since_row = [False, False, False, False]
         self._done = False
+        self._settle_end: int | None = None
+        """The last physics step `settle` may run to, once it runs (None: not settling)."""
+        self._cut_short: tuple | None = None
         self._rows: dict[str, list] = {
             name: []
             for name in (
@@ -274,8 +282,9 @@ class Simulation:
             return
         target = self._tick_step(self._tick + 1)
         on_tick = True
-        if self._end_steps is not None and target > self._end_steps:
-            target, on_tick = self._end_steps, False
+        last = self._end_steps if self._settle_end is None else self._settle_end
+        if last is not None and target > last:
+            target, on_tick = last, False
         drive = self.drivetrain
         drive_step = drive.step
         slip_seen = self._slip_since_row
@@ -311,6 +320,13 @@ class Simulation:
         drive = self.drivetrain
         angles = self._encoders.read(drive.wheel_angles)
         runner = self._runner
+        if self._settle_end is not None:
+            if runner is not None:
+                self._sense(pose, angles, on_tick)
+            drive.set_powers((0.0, 0.0, 0.0, 0.0))
+            self._record(pose, angles)
+            self._done = not on_tick or self._steps >= self._settle_end or is_still((drive.vx, drive.vy, drive.omega))
+            return
         if runner is None:
             if on_tick:
                 self._control(pose)
@@ -318,7 +334,7 @@ class Simulation:
                 drive.set_powers((0.0, 0.0, 0.0, 0.0))
             self._record(pose, angles)
             if not on_tick or self._finished_now():
-                self._done = True
+                self._end_or_settle(pose)
             return
         self._sense(pose, angles, on_tick)
         try:
@@ -334,6 +350,21 @@ class Simulation:
                 runner.stop()
             except ProgramError as err:
                 self.error = self._pending_error = err
+            if self.error is None:
+                self._end_or_settle(pose)
+
+    def _end_or_settle(self, pose) -> None:
+        """The run's own end: done, or with `settle` (and a robot still moving) on into
+        ticks at zero power."""
+        if self._runner is None:
+            self._cut_short = self.controller.running_outcome(len(self._rows["t"]) - 1, pose, "cut short")
+        drive = self.drivetrain
+        if self.config.settle and not is_still((drive.vx, drive.vy, drive.omega)):
+            self._settle_end = self._steps + whole_steps(SETTLE_LIMIT, self.physics_hz)
+            drive.set_powers((0.0, 0.0, 0.0, 0.0))
+            self._done = False
+        else:
+            self._done = True
 
     def _control(self, pose: tuple[float, float, float]) -> None:
         """The timeline's tick: the built-in program sets the powers from the true pose and twist."""
@@ -425,7 +456,7 @@ class Simulation:
             require_last_row_finite(self.config, rows)  # NonFiniteState, naming the body and the time
         robot = self.robot
         if robot is None:
-            rows["command_index"].append(self.controller.index)
+            rows["command_index"].append(self.controller.index if self._settle_end is None else -1)
             if self.pods is not None:
                 rows["pods"].append(self.pods.read())
             return
@@ -505,10 +536,24 @@ class Simulation:
             wheel_angles=_stack(rows["wheel_angles"], n, 4),
             command_index=np.array(rows["command_index"], dtype=int).reshape(n),
             pod_ticks=_stack(rows["pods"], n, len(self.pods.pods)) if self.pods is not None else None,
+            outcomes=self._outcomes(),
             program=self.program_name,
             error=None if self.error is None else str(self.error),
             **self._program_rows(rows, n),
         )
+
+    def _outcomes(self):
+        """How each command that started ended, SI (`sandbox.outcomes`); none for a user's program."""
+        if self._runner is not None:
+            return ()
+        rows = self._rows
+        records = list(self.controller.outcomes)
+        last = self._cut_short
+        if last is None and not self._done and self._settle_end is None:
+            last = self.controller.running_outcome(len(rows["t"]) - 1, rows["pose"][-1], "running")
+        if last is not None:
+            records.append(last)
+        return from_records(records, self.controller.commands, rows["t"])
 
     def _program_rows(self, rows: dict[str, list], n: int) -> dict:
         """The Trajectory fields of what a user's program read and wrote (none for the timeline)."""

@@ -11,6 +11,7 @@ from __future__ import annotations
 import bisect
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -42,6 +43,10 @@ class CommandTimeline:
 
     def __init__(self, commands: Sequence[Command], outcomes: Sequence[CommandOutcome]) -> None:
         self.commands = tuple(commands)
+        self.update(outcomes)
+
+    def update(self, outcomes: Sequence[CommandOutcome]) -> None:
+        """Take on the outcomes of a run that went on (live play: the running one grows)."""
         self._outcomes = sorted(outcomes, key=lambda o: o.start)
         self._starts = [o.start for o in self._outcomes]
 
@@ -55,9 +60,20 @@ class CommandTimeline:
         last = k == len(self._outcomes) - 1
         return o.index if (t < o.end or (last and t <= o.end)) else None
 
+    def field_goto(self, index: int) -> GotoCommand | None:
+        """`commands[index]` (a goto) with its target as a field pose: a robot-frame goto's
+        as its outcome resolved it where it started (None before it has started)."""
+        command = self.commands[index]
+        if command.frame == "field":
+            return command
+        target = next((o.target for o in self._outcomes if o.index == index and o.target is not None), None)
+        return None if target is None else replace(command, x=target[0], y=target[1], heading=target[2], frame="field")
+
     def describe(self, index: int, units: Units) -> str:
         """The HUD's line for a command: 'goto 2/3 (24, 24, 90 deg)', 'power 1/2 (1, 1, 1, 1)'."""
         command = self.commands[index]
+        if isinstance(command, GotoCommand):
+            command = self.field_goto(index) or command
         head = f"{type(command).__name__.removesuffix('Command').lower()} {index + 1}/{len(self.commands)}"
         digits = 1 if units.length in ("in", "cm") else (0 if units.length == "mm" else 2)
         if isinstance(command, GotoCommand):
@@ -72,7 +88,9 @@ class CommandTimeline:
         return head
 
     def targets(self) -> list[tuple[int, GotoCommand]]:
-        return [(k, c) for k, c in enumerate(self.commands) if isinstance(c, GotoCommand)]
+        """Every goto whose field target is known, as a field-frame goto."""
+        gotos = [(k, self.field_goto(k)) for k, c in enumerate(self.commands) if isinstance(c, GotoCommand)]
+        return [(k, g) for k, g in gotos if g is not None]
 
 
 class CommandDrawing:

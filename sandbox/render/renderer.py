@@ -148,6 +148,8 @@ class Renderer:
         keeping the background and the trail already drawn: live play draws a growing run
         this way, at a cost per frame that does not grow with the run's length."""
         self._sampler.extend(rows)
+        if rows.outcomes:  # every command so far, the running one up to these rows
+            self._timeline.update(rows.outcomes)
         self._trail_px = np.concatenate([self._trail_px, to_fixed(self.layout.to_pixels(rows.pose[:, :2]))])
 
     def frame_times(self) -> np.ndarray:

@@ -182,7 +182,9 @@ def to_document(cfg: c.ScenarioConfig) -> dict[str, Any]:
                   **({"camera": _keys(r.camera, m.Camera)} if r.camera is not None else {})},
         "commands": [command(x) for x in cfg.commands],
         "render": {**_keys(cfg.render, m.Render), "layers": list(cfg.render.layers), "snapshots": list(cfg.render.snapshots)},
-        "expect": [{"at": e.at, **dict(e.targets), "tolerance": {"position": e.position, "heading": e.heading}} for e in cfg.expect],
+        "expect": [{"at": e.at, **dict(e.targets), "tolerance": {"position": e.position, "heading": e.heading},
+                    **({} if e.reached is None else {"reached": e.reached}),
+                    **({} if e.command is None else {"command": list(e.command)})} for e in cfg.expect],
     }  # fmt: skip
     return {k: v for k, v in doc.items() if k != "source"}
 

@@ -82,7 +82,7 @@ def test_a_small_frame_keeps_the_essentials_and_drops_the_rest():
     runs_ = {n: Simulation(load_scenario(n)).run() for n in ("default",)}
     small = Renderer(runs_["default"], width=640)._hud.sections
     large = Renderer(runs_["default"], width=1280)._hud.sections
-    assert small[:5] == ("title", "time", "pose", "twist", "wheels") == large[:5]
+    assert small[:6] == ("title", "time", "command", "pose", "twist", "wheels") == large[:6]
     assert "legend" in large and "matrix" in large and "legend" not in small
 
 
@@ -186,7 +186,9 @@ def test_the_running_command_is_named_in_the_panel(runs, monkeypatch):
         renderer.frame_at(5.4)
         assert "wait 5/5" in drawn
     # Without outcomes nothing says which command runs, so the row is not there.
-    assert "command" not in Renderer(runs["square-goto"], width=640)._hud.sections
+    from dataclasses import replace
+
+    assert "command" not in Renderer(replace(runs["square-goto"], outcomes=()), width=640)._hud.sections
 
 
 def test_the_timeline_says_which_command_runs_when():
