@@ -192,12 +192,12 @@ class Hud:
         if "robot" in layers:
             entries.append((style.TWIST, "velocity (twist)"))
         if "forces" in layers:
-            entries.append((style.FORCE, "wheel force; ring: slipping"))
+            entries.append((style.FORCE, "wheel force (ring: slip)"))
         if "trail" in layers:
             entries.append((style.TRAIL, "path so far"))
             if any(isinstance(c, GotoCommand) or isinstance(c, DriveCommand) and c.frame == "field"
                    for c in config.commands):
-                entries.append((style.COMMAND, "goto target, asked direction"))
+                entries.append((style.COMMAND, "target, asked direction"))
         if "odometry" in layers:
             entries.append((style.ODOMETRY, "odometry estimate"))
         if "camera" in layers and config.robot.camera is not None:

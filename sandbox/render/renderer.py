@@ -45,10 +45,11 @@ background, as they never move), so a frame's cost stays bounded however many po
 file tracks (a thousand labelled points would cover the field and take seconds a frame)."""
 
 # Labels are placed in this order, so the earlier ones keep their natural spot: the robot's
-# axes first (they move with the robot and are what the lecture is about), then the tracked
-# points' readouts, then the field's axes (whose arrows never move), then the camera's axes,
-# which give way to all of them, then a note on an odometry estimate that has left the field.
-ROBOT_AXES, POINTS, FIELD_AXES, CAMERA_AXES, ODOMETRY = 0, 1, 2, 3, 4
+# axes first (they move with the robot and are what the lecture is about), then the
+# velocity's "v" (so it is not taken for an axis beside it), then the tracked points'
+# readouts, then the field's axes (whose arrows never move), then the camera's axes, which
+# give way to all of them, then a note on an odometry estimate that has left the field.
+ROBOT_AXES, TWIST_LABEL, POINTS, FIELD_AXES, CAMERA_AXES, ODOMETRY = 0, 1, 2, 3, 4, 5
 
 LabelRequest = tuple[int, list[tuple[str, tuple[int, int, int]]], float, tuple[int, int], list[tuple[float, float]]]
 """(priority, lines of (text, colour), font scale, chip size (w, h) px, candidate top-left corners px)."""
@@ -223,7 +224,7 @@ class Renderer:
             self._commands.frame(canvas, state.t, state.pose, centre_px,
                                  lambda img, a, b, colour, th, head: self._arrow(img, a, b, colour, th, head, casing=True))
         if "robot" in layers:
-            self._draw_twist(canvas, state, centre_px)
+            self._draw_twist(canvas, state, centre_px, placer, requests)
         if "forces" in layers:
             self._draw_forces(canvas, state, image_from_robot)
         if "odometry" in layers:
@@ -486,7 +487,7 @@ class Renderer:
         """The camera frame, thin and short, over the robot's axes (a camera mounted on the
         robot's x axis shares that line), with a ring in the camera's colour at its origin."""
         axes = px[self._sketch.camera_axes]
-        self._axis_pair(img, axes, ("x_c", "y_c"), self.sizes.thin, placer, requests, CAMERA_AXES, small=True)
+        self._axis_pair(img, axes, ("x_c", "y_c"), self.sizes.line, placer, requests, CAMERA_AXES, small=True)
         draw.circle(img, axes[0], 3.5 * self.sizes.k + 1.0, style.CAMERA, self.sizes.thin)
 
     def _points_robot(self, state: FrameState) -> np.ndarray:
@@ -509,7 +510,8 @@ class Renderer:
             placer.add_segment(*self._arrow(img, origin, p, style.FIELD_POINT_VECTOR, sizes.line, head))
             placer.add_segment(*self._arrow(img, centre_px, p, style.ROBOT_VECTOR, sizes.line, head))
 
-    def _draw_twist(self, img: np.ndarray, state: FrameState, centre_px: np.ndarray) -> None:
+    def _draw_twist(self, img: np.ndarray, state: FrameState, centre_px: np.ndarray, placer: LabelPlacer,
+                    requests: list[LabelRequest]) -> None:
         """The robot's velocity as an arrow from its centre, in the field: the twist's (vx, vy)
         turned by the heading. The top speed r * omega_free draws 1.6 robot lengths long."""
         robot = self.trajectory.config.robot
@@ -520,7 +522,13 @@ class Renderer:
         if float(np.hypot(*v_field)) * self.layout.pixels_per_metre < 3.0:
             return  # standing still (or nearly): no arrow
         tip = centre_px + to_fixed(v_field * np.array([1.0, -1.0]) * self.layout.pixels_per_metre)
-        self._arrow(img, centre_px, tip, style.TWIST, self.sizes.line + 1, 9.0 * self.sizes.k + 2.0, casing=True)
+        tail, tip = self._arrow(img, centre_px, tip, style.TWIST, self.sizes.line + 1, 9.0 * self.sizes.k + 2.0,
+                                casing=True)
+        # Named, so it is not read as one of the frames' axes beside it.
+        placer.add_segment(tail, tip)
+        scale = self.sizes.label_scale
+        size = draw.label_size(["v"], scale, self.sizes.text_thickness)
+        requests.append((TWIST_LABEL, [("v", style.TWIST)], scale, size, beside_tip(tail, tip, size, 6.0 + 2.0 * self.sizes.k)))
 
     def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray, placer: LabelPlacer,
                      requests: list[LabelRequest]) -> None:

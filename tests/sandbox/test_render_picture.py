@@ -103,7 +103,7 @@ def test_text_colours_pass_wcag_aa_on_their_grounds():
     alpha = style.CHIP_ALPHA
     chip = tuple(int(round(255 * (1 - alpha) + c * alpha)) for c in style.TEXT_OUTLINE)
     on_chip = (style.TEXT, style.AXIS_X_TEXT, style.AXIS_Y_TEXT, style.FIELD_POINT_TEXT, style.ROBOT_VECTOR_TEXT,
-               style.ODOMETRY_TEXT, style.FIELD_VECTOR_TEXT)
+               style.ODOMETRY_TEXT, style.FIELD_VECTOR_TEXT, style.TWIST)
     for colour in on_chip:
         assert _contrast(colour, chip) >= 4.5, colour
     for colour in (style.TEXT, style.TEXT_DIM):
