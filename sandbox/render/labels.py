@@ -125,13 +125,18 @@ def beside_tip(tail: Sequence[float], tip: Sequence[float], size: tuple[int, int
 def around_point(anchor: Sequence[float], size: tuple[int, int], gap: float) -> list[tuple[float, float]]:
     """Candidate top-left corners for a `size` (w, h) label beside a point: the four
     diagonal spots (up-right first, as text usually sits), then right, left, above, below;
-    then the same farther out."""
+    then the same farther out, then two rings of spots around it."""
     w, h = size
     x, y = float(anchor[0]), float(anchor[1])
     spots = []
     for g in (gap, 3.0 * gap, 6.0 * gap):
         spots += [(x + g, y - g - h), (x - g - w, y - g - h), (x + g, y + g), (x - g - w, y + g),
                   (x + g, y - h / 2.0), (x - g - w, y - h / 2.0), (x - w / 2.0, y - g - h), (x - w / 2.0, y + g)]
+    # Rings farther out, for a point in a crowd (the robot beside it, arrows all round).
+    for radius in (0.5 * (w + h) + 2.0 * gap, w + h + 2.0 * gap):
+        for k in range(12):
+            a = k * 0.5235987755982988  # 30 deg
+            spots.append((x + radius * _cos(a) - w / 2.0, y - radius * _sin(a) - h / 2.0))
     return spots
 
 
@@ -195,11 +200,13 @@ class LabelPlacer:
                     return cost
         return cost
 
-    def place(self, candidates: Sequence[tuple[float, float]], size: tuple[int, int]) -> tuple[int, int]:
+    def place(self, candidates: Sequence[tuple[float, float]], size: tuple[int, int], *,
+              optional: bool = False) -> tuple[int, int] | None:
         """Choose a top-left corner (whole pixels) for a `size` (w, h) label and record it.
 
         The first candidate that lands inside the bounds covering nothing wins; otherwise
-        the cheapest, moved inside the bounds.
+        the cheapest, moved inside the bounds; or, for an `optional` label, none (None):
+        it is better left out than drawn over something.
         """
         w, h = size
         scale = float(max(w, h, 1))
@@ -216,9 +223,13 @@ class LabelPlacer:
             if cost == 0.0 and shift == 0.0:
                 best = box
                 break
+            if optional and cost > 0.0:
+                continue
             cost += penalty
             if cost < best_cost:
                 best, best_cost = box, cost
+        if best is None and optional:
+            return None
         if best is None:  # no candidates: the bounds' corner, so the label is at least inside
             best = (round(self.bounds[0]), round(self.bounds[1]), round(self.bounds[0]) + w, round(self.bounds[1]) + h)
         self.placed.append(best)

@@ -371,10 +371,13 @@ class Renderer:
 
     def _draw_labels(self, img: np.ndarray, placer: LabelPlacer, requests: list[LabelRequest]) -> None:
         th = self.sizes.text_thickness
-        ordered = sorted(requests, key=lambda r: r[0])
-        for _, lines, scale, size, candidates in ordered:
-            draw.label(img, lines, placer.place(candidates, size), scale, th)
-        names = [r[1][0][0] for r in ordered]
+        names = []
+        for priority, lines, scale, size, candidates in sorted(requests, key=lambda r: r[0]):
+            # The velocity's "v" is a help, not a must: left out where it would cover something.
+            corner = placer.place(candidates, size, optional=priority == TWIST_LABEL)
+            if corner is not None:
+                draw.label(img, lines, corner, scale, th)
+                names.append(lines[0][0])
         self._label_boxes = list(zip(names, placer.placed))
 
     def _draw_movable(self, img: np.ndarray, state: FrameState) -> None:
