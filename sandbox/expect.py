@@ -154,10 +154,13 @@ def expectation_problems(trajectory: Trajectory) -> list[Problem]:
     """
     cfg: ScenarioConfig = trajectory.config
     end = float(trajectory.t[-1])
+    timeline = trajectory.program == "commands"
+    why = "its last command finished (a goto ends once it reaches its target)" if timeline else "its program finished"
+    if trajectory.error:
+        why = "its program stopped with an error"
     return [
-        Problem(cfg.source, f"expect[{k}].at", f"must be within the run, which ended at {_num(end)} s when its last "
-                f'command finished (a goto ends once it reaches its target); check at "end", or set a duration '
-                f"(got {_num(float(ex.at))})")  # fmt: skip
+        Problem(cfg.source, f"expect[{k}].at", f"must be within the run, which ended at {_num(end)} s when {why}; "
+                f'check at "end", or set a duration (got {_num(float(ex.at))})')  # fmt: skip
         for k, ex in enumerate(cfg.expect) if _past_end(ex.at, end, cfg.sim.physics_hz)
     ]
 

@@ -335,3 +335,38 @@ def test_outcomes_are_the_same_run_after_run():
 
     config = load_scenario("goto-outcomes")
     assert simulate(config).outcomes == simulate(config).outcomes
+
+
+def test_a_program_that_stops_early_makes_a_later_expectation_an_error():
+    # A linear program that drives for 0.5 s (25 ticks) and returns: without a duration the
+    # run ends there, so an expectation at 2 s names 0.5 s and the program.
+    from sandbox.simulation import Simulation
+
+    class Brief:
+        def run(self, robot):
+            robot.set_powers(0.5, 0.5, 0.5, 0.5)
+            yield from robot.sleep(0.5)
+
+    config = load_scenario_text("[[commands]]\nwait = 3\n[[expect]]\nat = 2\nvx = 0\n", source="brief.toml")
+    trajectory = Simulation(replace(config, commands=()), program=Brief()).run()
+    assert float(trajectory.t[-1]) == pytest.approx(0.5, abs=0.5 / 240)
+    (problem,) = expectation_problems(trajectory)
+    assert str(problem) == ('brief.toml: expect[0].at: must be within the run, which ended at 0.5 s when its program '
+                            'finished; check at "end", or set a duration (got 2)')
+    assert trajectory.outcomes == ()
+
+
+def test_settle_follows_a_program_too():
+    from sandbox.simulation import Simulation
+
+    class Brief:
+        def run(self, robot):
+            robot.set_powers(1, 1, 1, 1)
+            yield from robot.sleep(0.5)
+
+    config = replace(load_scenario_text("settle = true\n[[commands]]\nwait = 3\n", source="brief.toml"), commands=())
+    trajectory = Simulation(config, program=Brief()).run()
+    moving_until = int(round(0.5 * 50))  # the program's last tick
+    assert not is_still(trajectory.twist[moving_until]) and is_still(trajectory.twist[-1])
+    assert 0.5 < float(trajectory.t[-1]) <= 0.5 + SETTLE_LIMIT
+    assert (trajectory.powers[moving_until + 1:] == 0).all()
