@@ -14,7 +14,10 @@ which stops the run and writes nothing), 2 bad input or usage, 130 interrupted (
 143 terminated (SIGTERM). In `check`, a scenario the physics refuses (a ValueError from the simulation) is an
 error row and exit 2, unless an expectation also failed or a scenario crashed (exit 1).
 `run` replaces the earlier run's outputs in DIR as a whole (`sandbox.atomic.run_folder`)
-and refuses a DIR another run is writing to; `sandbox: warning: ...` lines go to stderr.
+and refuses a DIR another run is writing to; `sandbox: warning: ...` lines go to stderr
+(among them each goto that timed out or was cut short). An `[[expect]]` at a time after
+the run's actual end is bad input found by running: `run` still writes its outputs, says
+so on stderr and exits 2; `check` shows it as an error row.
 `main(argv)` returns the exit code instead of exiting, so tests and notebooks can call it.
 """
 

@@ -31,6 +31,7 @@ from sandbox.trajectory import Trajectory
 
 __all__ = [
     "ExpectationResult",
+    "after_end",
     "evaluate_expectations",
     "expectation_problems",
     "final_state",
@@ -140,6 +141,12 @@ def _past_end(at, end: float, physics_hz: float) -> bool:
     # Rows sit on physics steps, up to half a step from their tick's nominal time
     # (`sandbox.simulation`): a time within that of the last row reads the last row.
     return at != "end" and float(at) > end + 0.5 / physics_hz + _AFTER_END
+
+
+def after_end(trajectory: Trajectory, at: float | str) -> bool:
+    """True when `at` (seconds, or "end") lies after the run's last row, beyond the half
+    physics step a row may sit from its tick's nominal time."""
+    return _past_end(at, float(trajectory.t[-1]), trajectory.config.sim.physics_hz)
 
 
 def expectation_problems(trajectory: Trajectory) -> list[Problem]:

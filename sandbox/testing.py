@@ -92,6 +92,10 @@ def assert_pose_near(
         traj = traj_or_pose
         units = units or traj.config.units
         time = float(traj.t[-1]) if at == "end" else float(at)
+        from sandbox.expect import after_end
+
+        if after_end(traj, at):  # not the last row's pose under another name
+            raise AssertionError(f'pose of "{traj.config.name}" at t = {time:g} s: the run ended at {float(traj.t[-1]):g} s')
         s = traj.sample(time)
         pose_si = (float(s["x"]), float(s["y"]), float(s["heading"]))
         name = f'pose of "{traj.config.name}" at ' + ("the end" if at == "end" else f"t = {time:g} s")

@@ -370,3 +370,12 @@ def test_settle_follows_a_program_too():
     assert not is_still(trajectory.twist[moving_until]) and is_still(trajectory.twist[-1])
     assert 0.5 < float(trajectory.t[-1]) <= 0.5 + SETTLE_LIMIT
     assert (trajectory.powers[moving_until + 1:] == 0).all()
+
+
+def test_assert_pose_near_after_the_end_fails_naming_the_end():
+    from sandbox.testing import assert_pose_near
+
+    trajectory = _run(ARRIVED_AT_ONCE)
+    assert_pose_near(trajectory, x=0, y=0, heading=0, at=0.0)
+    with pytest.raises(AssertionError, match=r'pose of "demo" at t = 4.5 s: the run ended at 0 s'):
+        assert_pose_near(trajectory, x=0, y=0, at=4.5)
