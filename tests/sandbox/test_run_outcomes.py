@@ -297,6 +297,8 @@ def test_settle_stops_at_its_limit_and_the_cli_says_the_robot_still_moves(tmp_pa
     trajectory = _run(text)
     assert trajectory.outcomes[0].status == "cut short" and trajectory.outcomes[0].end == 0.5
     assert float(trajectory.t[-1]) == pytest.approx(0.6, abs=1e-12) and not is_still(trajectory.twist[-1])
+    # Rows 0..25 are the run (the power command in charge); the 5 settling rows run no command.
+    assert trajectory.command_index.tolist() == [0] * 26 + [-1] * 5
     path = tmp_path / "limit.toml"
     path.write_text(text)
     assert main(["run", str(path), "--out", str(tmp_path / "o"), "--no-video", "--quiet"]) == 0
