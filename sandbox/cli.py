@@ -29,7 +29,7 @@ import os
 import re
 import sys
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -99,6 +99,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="override a scenario key, e.g. robot.mass=10 or commands[0].duration=2; the value is read as "
         "TOML, else as a string; may repeat",
     )
+    run.add_argument("--program", metavar="FILE[:CLASS]", help=PROGRAM_HELP)
     run.add_argument("--layers", metavar="L1,L2", help=f"layers to draw, from: {','.join(LAYERS)}")
     run.add_argument("--quiet", "-q", action="store_true", help="no progress bars or file list")
     run.set_defaults(func=_cmd_run, parser=run)
@@ -112,6 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     check.add_argument("paths", nargs="+", metavar="PATH", help="scenario files or folders")
     check.add_argument("--jobs", "-j", type=int, default=1, metavar="N", help="run N scenarios in parallel processes")
+    check.add_argument("--program", metavar="FILE[:CLASS]", help=PROGRAM_HELP)
     update = check.add_mutually_exclusive_group()
     update.add_argument(
         "--update",
@@ -186,6 +188,23 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("rest", nargs=argparse.REMAINDER)
     bench.set_defaults(func=_cmd_bench)
     return parser
+
+
+PROGRAM_HELP = ("run this Python program instead of the scenario's own ([program] or [[commands]]); CLASS picks "
+                "the class when the file has several; --set program.params.NAME=VALUE passes constructor arguments")
+
+
+def _program_overrides(text: str | None) -> dict[str, Any]:
+    """The key paths `--program FILE[:CLASS]` sets, applied before any --set (so those can add params)."""
+    if text is None:
+        return {}
+    from sandbox.programs.loader import ProgramLoadError, program_option
+
+    try:
+        table = program_option(text)
+    except ProgramLoadError as err:
+        raise ScenarioError(Problem("--program", "", str(err).removeprefix("--program "))) from None
+    return {"program": table, "commands": []}
 
 
 class OutputError(Exception):
@@ -318,7 +337,7 @@ def _warn_outcomes(name: str, trajectory) -> None:
 def _cmd_run(args: argparse.Namespace) -> int:
     from sandbox.expect import final_state, format_table
 
-    overrides: dict[str, Any] = {}
+    overrides: dict[str, Any] = _program_overrides(args.program)
     problems: list[Problem] = []
     for text in args.overrides:
         try:
@@ -360,8 +379,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         for path in written:
             print(f"wrote {_printable(str(path))}")
+    for line in trajectory.warnings:
+        print(f"sandbox: warning: {name}: {_printable(line)}", file=sys.stderr)
     if problems:  # outputs kept: they show why the run ended where it did
         print(ScenarioError(problems), file=sys.stderr)
+    if trajectory.error is not None:  # outputs kept up to the crash: what a student debugs with
+        print(f"sandbox: error: {trajectory.error}", file=sys.stderr)
+        return EXIT_FAILED
     return EXIT_FAILED if failed else EXIT_USAGE if problems else EXIT_OK
 
 
@@ -432,6 +456,7 @@ def _run_into(out: Path, config: ScenarioConfig, args: argparse.Namespace):
 def _simulate_or_explain(config: ScenarioConfig):
     """Run `config`; a ValueError from the simulation (a limit the loader does not know,
     such as the physics' stability bound) becomes a ScenarioError naming the file."""
+    from sandbox.programs import ProgramError
     from sandbox.testing import simulate
 
     try:
@@ -440,9 +465,15 @@ def _simulate_or_explain(config: ScenarioConfig):
         raise
     except ValueError as err:
         raise ScenarioError(_simulation_problem(config.source, err)) from None
+    except ProgramError as err:  # the run up to the crash, with `error` set
+        return err.trajectory
 
 
 def _simulation_problem(source: str, err: ValueError) -> Problem:
+    from sandbox.programs import ProgramLoadError
+
+    if isinstance(err, ProgramLoadError):  # one line naming the program's file, not the scenario
+        return Problem(err.file, "", err.message)
     message = str(err).strip() or type(err).__name__
     # The physics often names the file itself already.
     message = message.removeprefix(f"{source}: ")
@@ -466,11 +497,11 @@ def _clean_warnings():
 # ----------------------------------------------------------------------------- check / validate
 
 
-def _load_all(files: Sequence[Path]) -> list[ScenarioConfig]:
+def _load_all(files: Sequence[Path], overrides: Mapping[str, Any] | None = None) -> list[ScenarioConfig]:
     configs, problems = [], []
     for path in files:
         try:
-            configs.append(load_scenario(path))
+            configs.append(load_scenario(path, overrides or None))
         except ScenarioError as err:
             problems.extend(err.problems)
     if problems:
@@ -494,17 +525,22 @@ class _Checked:
     invalid: str | None = None
     warnings: tuple[str, ...] = ()
     """How gotos failed to reach their targets (`sandbox.expect.outcome_warnings`)."""
+    detail: str | None = None
+    """A program's whole error report (its traceback) when `error` is its one-line summary."""
 
 
-def _check_one(path: str) -> _Checked:
+def _check_one(path: str, overrides: Mapping[str, Any] | None = None) -> _Checked:
     """Load and run one scenario (in a worker process with --jobs)."""
     from sandbox.expect import evaluate_expectations, expectation_problems, outcome_warnings
+    from sandbox.programs import ProgramError
     from sandbox.testing import simulate
 
-    config = load_scenario(path)
+    config = load_scenario(path, overrides or None)
     try:
         trajectory = simulate(config)
         results = tuple(evaluate_expectations(trajectory, past_end="skip"))
+    except ProgramError as exc:  # the program's own failure: its row says where, stderr has the traceback
+        return _Checked(path, config.name, (), exc.summary, detail=str(exc) if str(exc) != exc.summary else None)
     except ValueError as exc:
         return _Checked(path, config.name, (), None, str(_simulation_problem(config.source, exc)))
     except NonFiniteState as exc:  # a row of its own, like a crash, without the class name
@@ -527,15 +563,18 @@ def _worker_ignores_ctrl_c() -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-def _run_all(files: Sequence[Path], jobs: int) -> list[_Checked]:
+def _run_all(files: Sequence[Path], jobs: int, overrides: Mapping[str, Any] | None = None) -> list[_Checked]:
+    import functools
+
     paths = [str(p) for p in files]
+    check_one = functools.partial(_check_one, overrides=overrides)
     if jobs <= 1 or len(paths) <= 1:
-        return [_check_one(p) for p in paths]
+        return [check_one(p) for p in paths]
     from concurrent.futures import ProcessPoolExecutor
 
     pool = ProcessPoolExecutor(max_workers=min(jobs, len(paths)), initializer=_worker_ignores_ctrl_c)
     try:
-        out = list(pool.map(_check_one, paths))
+        out = list(pool.map(check_one, paths))
     except BaseException:
         # An interrupt must not wait for the scenarios in flight (minutes, maybe): end the
         # workers now. The pool has no public call for that; its processes are the ones.
@@ -556,11 +595,14 @@ def _cmd_check(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise ScenarioError(Problem("--jobs", "", f"must be at least 1 (got {args.jobs})"))
     files = scenario_files(args.paths)
-    _load_all(files)  # every file validates before anything runs
-    checked = _run_all(files, args.jobs)
+    overrides = _program_overrides(args.program)
+    _load_all(files, overrides)  # every file validates before anything runs
+    checked = _run_all(files, args.jobs, overrides)
     for c in checked:
         for line in c.warnings:
             print(f"sandbox: warning: {_printable(c.name)}: {line}", file=sys.stderr)
+        if c.detail:
+            print(f"sandbox: error: {_printable(c.name)}: {c.detail}", file=sys.stderr)
 
     updates, problems = [], []
     if args.update or args.update_all:
@@ -668,6 +710,9 @@ def _cmd_list(args: argparse.Namespace) -> int:
         except (OSError, tomllib.TOMLDecodeError) as exc:
             description = f"(unreadable: {exc})"
         rows.append(("scenario", name, description.strip().splitlines()[0] if description.strip() else ""))
+    from sandbox.programs.loader import describe_programs
+
+    rows.extend(("program", name, description) for name, description in describe_programs())
     for info in describe_presets():
         rows.append((info[0], info[1], info[2]))
     if not rows:

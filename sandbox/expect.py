@@ -311,7 +311,9 @@ def outcome_warnings(trajectory: Trajectory) -> list[str]:
 def summary_dict(trajectory: Trajectory, results: Sequence[ExpectationResult],
                  problems: Sequence[Problem] = ()) -> dict[str, Any]:  # fmt: skip
     """What `summary.json` holds: scenario, units, final state, how each command ended,
-    each expectation, the problems that kept an expectation from being checked, verdict."""
+    each expectation, the problems that kept an expectation from being checked, the
+    program that ran, its last telemetry, its warnings and the error that stopped it (or
+    null), verdict."""
     cfg = trajectory.config
     u = cfg.units
     return {
@@ -329,7 +331,11 @@ def summary_dict(trajectory: Trajectory, results: Sequence[ExpectationResult],
         "commands": [outcome_dict(o, u) for o in trajectory.outcomes],
         "expectations": [r.as_dict() for r in results],
         "problems": [str(p) for p in problems],
-        "passed": all(r.passed for r in results) and not problems,
+        "program": trajectory.program,
+        "telemetry": dict(trajectory.telemetry[-1]) if trajectory.telemetry else {},
+        "warnings": list(trajectory.warnings),
+        "error": trajectory.error,
+        "passed": all(r.passed for r in results) and not problems and trajectory.error is None,
     }
 
 

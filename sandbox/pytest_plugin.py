@@ -109,7 +109,14 @@ class ScenarioItem(pytest.Item):
             config = load_scenario(self.path)
         except ScenarioError as err:
             raise ScenarioFailed(f"scenario does not validate:\n{err}") from None
-        trajectory = simulate(config)
+        from sandbox.programs import ProgramError
+
+        try:
+            trajectory = simulate(config)
+        except ProgramError as err:  # the program's own traceback, and the run up to there kept
+            raise ScenarioFailed(f"{err}\n{self._keep(err.trajectory)}") from None
+        except ValueError as err:  # a program that does not load, say: one line naming the file
+            raise ScenarioFailed(f"scenario cannot run:\n{err}") from None
         try:
             results = evaluate_expectations(trajectory)
         except ScenarioError as err:  # an [[expect]] after the run's end

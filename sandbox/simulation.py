@@ -601,6 +601,6 @@ def _stack(rows: list, n: int, width: int, dtype: type = float) -> np.ndarray:
     return np.fromiter(itertools.chain.from_iterable(rows), dtype=dtype, count=n * width).reshape(n, width)
 
 
-def simulate(config: ScenarioConfig) -> Trajectory:
-    """Run `config` to the end: ``Simulation(config).run()``."""
-    return Simulation(config).run()
+def simulate(config: ScenarioConfig, program: object | None = None) -> Trajectory:
+    """Run `config` to the end: ``Simulation(config, program).run()``."""
+    return Simulation(config, program).run()

@@ -45,22 +45,26 @@ def overrides_from_kwargs(overrides: Mapping[str, Any] | None = None, **kwargs: 
     return out
 
 
-def simulate(config: ScenarioConfig) -> Trajectory:
-    """Run a validated config to its end and return the trajectory."""
+def simulate(config: ScenarioConfig, program: Any = None) -> Trajectory:
+    """Run a validated config to its end and return the trajectory; `program` (an object
+    or a class) replaces the scenario's own, as in `Simulation(config, program=...)`."""
     from sandbox.simulation import Simulation
 
-    return Simulation(config).run()
+    return Simulation(config, program=program).run()
 
 
 def run_scenario(
-    path_or_name: str | os.PathLike[str], overrides: Mapping[str, Any] | None = None, **kwargs: Any
+    path_or_name: str | os.PathLike[str], overrides: Mapping[str, Any] | None = None, *, program: Any = None,
+    **kwargs: Any,
 ) -> Trajectory:
-    """Load (a path or a bundled name), validate, override and run a scenario headless.
+    """Load (a path or a bundled name), validate, override and run a scenario headless,
+    with the scenario's program or `program` (an object or a class; see `sandbox.programs`).
 
-    Raises `sandbox.scenario.ScenarioError` on bad input, like the CLI.
+    Raises `sandbox.scenario.ScenarioError` on bad input, like the CLI, and
+    `sandbox.programs.ProgramError` when the program crashes or hangs.
     """
     config = load_scenario(path_or_name, overrides_from_kwargs(overrides, **kwargs) or None)
-    return simulate(config)
+    return simulate(config, program)
 
 
 def _num(x: float) -> str:

@@ -28,7 +28,15 @@ IMPORT_TIMEOUT = 10.0
 
 
 class ProgramLoadError(ValueError):
-    """A program that cannot be loaded; str() is one line, ``FILE: what is wrong``."""
+    """A program that cannot be loaded; str() is one line, ``FILE: what is wrong``
+    (`file` and `message` apart)."""
+
+    def __init__(self, text: str):
+        super().__init__(text)
+        self.file, _, self.message = text.partition(": ")
+
+    def __reduce__(self):  # picklable for `check --jobs`
+        return (ProgramLoadError, (str(self),))
 
 
 def programs_dir() -> Path:
@@ -133,3 +141,36 @@ def resolve_program(spec, source: str) -> tuple[type, Path]:
         raise ProgramLoadError(f"{source}: program: give exactly one of file and bundled")
     path = Path(spec.file) if spec.file is not None else bundled_program(spec.bundled, f"{source}: program.bundled")
     return load_program_class(path, spec.class_name), path
+
+
+def program_option(text: str) -> dict[str, str]:
+    """The `[program]` table a ``--program FILE[:Class]`` option names, the file made
+    absolute; ProgramLoadError when the file is not there.
+
+    >>> program_option("README.md:Auto")["class"]
+    'Auto'
+    """
+    file, colon, cls = text.rpartition(":")
+    if not colon or not cls.isidentifier():
+        file, cls = text, ""
+    path = Path(file)
+    if not path.is_file():
+        raise ProgramLoadError(f"--program {file}: no such file")
+    table = {"file": str(path.resolve())}
+    if cls:
+        table["class"] = cls
+    return table
+
+
+def describe_programs() -> list[tuple[str, str]]:
+    """(name, the first line of its docstring) for each bundled program, read without running it."""
+    import ast
+
+    out = []
+    for name, path in bundled_programs().items():
+        try:
+            doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""
+        except (OSError, SyntaxError, UnicodeDecodeError) as exc:
+            doc = f"(unreadable: {exc})"
+        out.append((name, doc.strip().splitlines()[0] if doc.strip() else ""))
+    return out

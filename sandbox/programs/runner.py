@@ -39,17 +39,19 @@ class ProgramError(Exception):
     and including the tick it stopped at.
     """
 
-    def __init__(self, message: str, *, tick: int, time: float, kind: str):
+    def __init__(self, message: str, *, tick: int, time: float, kind: str, summary: str | None = None):
         super().__init__(message)
         self.tick, self.time, self.kind = tick, time, kind
+        self.summary = summary or message.splitlines()[0]
+        """One line: what happened, when, and (a crash) the program's line it happened at."""
         self.trajectory = None
 
     def __reduce__(self):  # picklable for `check --jobs`
-        return (_rebuild_error, (str(self), self.tick, self.time, self.kind))
+        return (_rebuild_error, (str(self), self.tick, self.time, self.kind, self.summary))
 
 
-def _rebuild_error(message: str, tick: int, time: float, kind: str) -> ProgramError:
-    return ProgramError(message, tick=tick, time=time, kind=kind)
+def _rebuild_error(message: str, tick: int, time: float, kind: str, summary: str) -> ProgramError:
+    return ProgramError(message, tick=tick, time=time, kind=kind, summary=summary)
 
 
 def program_kind(program: Any) -> str | None:
@@ -67,10 +69,15 @@ def program_kind(program: Any) -> str | None:
     return None
 
 
+def _user_frames(exc: BaseException) -> list[traceback.FrameSummary]:
+    """The frames of `exc`'s traceback that are not the sandbox's own."""
+    return [f for f in traceback.extract_tb(exc.__traceback__) if not f.filename.startswith(_SANDBOX_DIR)]
+
+
 def user_traceback(exc: BaseException) -> str:
     """The traceback of `exc` without the sandbox's own frames (the program's, and any
     library's it called, stay), ending in the exception line."""
-    frames = [f for f in traceback.extract_tb(exc.__traceback__) if not f.filename.startswith(_SANDBOX_DIR)]
+    frames = _user_frames(exc)
     lines = ["Traceback (most recent call last):\n"] if frames else []
     lines += traceback.format_list(frames)
     lines += traceback.format_exception_only(type(exc), exc)
@@ -166,11 +173,14 @@ class ProgramRunner:
     def _call(self, body) -> None:
         robot = self.robot
         limit = self._limit
+        stuck = ""
         try:
             with limit:
                 body()
-        except TickTimeout:
-            pass
+        except TickTimeout as exc:
+            frames = _user_frames(exc)
+            if frames:
+                stuck = f" in {frames[-1].name} at {Path(frames[-1].filename).name}:{frames[-1].lineno}"
         except (KeyboardInterrupt, SystemExit) as exc:
             if isinstance(exc, KeyboardInterrupt):
                 raise
@@ -181,17 +191,20 @@ class ProgramRunner:
         if limit.fired:
             raise ProgramError(
                 f"{self.name}: control tick {robot.tick} (t = {robot.time:.4g} s) took longer than "
-                f"{limit.seconds:g} s of wall time and was stopped: a loop that never ends or never yields? "
+                f"{limit.seconds:g} s of wall time and was stopped{stuck}: a loop that never ends or never yields? "
                 "(a linear program must `yield` inside its while loops; the limit is [program] tick_timeout)",
                 tick=robot.tick, time=robot.time, kind="timeout",
             )
 
     def _crash(self, exc: BaseException) -> None:
         robot = self.robot
+        when = f"at control tick {robot.tick} (t = {robot.time:.4g} s)"
+        frames = _user_frames(exc)
+        where = f", {Path(frames[-1].filename).name}:{frames[-1].lineno}" if frames else ""
+        last = traceback.format_exception_only(type(exc), exc)[-1].strip()
         raise ProgramError(
-            f"{self.name} raised {type(exc).__name__} at control tick {robot.tick} (t = {robot.time:.4g} s):\n"
-            + user_traceback(exc),
-            tick=robot.tick, time=robot.time, kind="crash",
+            f"{self.name} raised {type(exc).__name__} {when}:\n" + user_traceback(exc),
+            tick=robot.tick, time=robot.time, kind="crash", summary=f"{self.name} {when}{where}: {last}",
         ) from exc
 
     def _check_sleeps(self) -> None:

@@ -123,7 +123,9 @@ def config_problems(
     timeline = cfg.timeline_end
     if "commands" not in skip and cfg.duration is None and "duration" not in skip and timeline > MAX_SECONDS:
         add(("commands",), f"the timeline lasts {fmt_number(timeline)} s; a run is at most {fmt_number(MAX_SECONDS)} s", CROSS)
-    if "commands" not in skip and not cfg.commands and cfg.duration is None and "duration" not in skip:
+    out.extend(program_problems(cfg, skip))
+    if "commands" not in skip and not cfg.commands and cfg.duration is None and "duration" not in skip and cfg.program is None \
+            and "program" not in skip:
         add(("commands",), "nothing to run: add at least one [[commands]] entry or a duration", CROSS)
     if cfg.duration is not None and "sim" not in skip and cfg.duration * sim.physics_hz < 1 - 1e-9:
         add(("duration",), f"must be at least one physics step, 1/physics_hz = {1 / sim.physics_hz:.3g} s (got {got(cfg.duration)})", CROSS)
@@ -223,7 +225,38 @@ def reached_command_problem(cfg: ScenarioConfig, e) -> str | None:
 
 def run_end(cfg: ScenarioConfig, skip: Iterable[str] = ()) -> float:
     """The run's end as far as it is known (0: not known)."""
-    return cfg.duration if cfg.duration is not None else cfg.timeline_end if "commands" not in skip else 0.0
+    if cfg.duration is not None or cfg.program is not None:
+        return cfg.end_time
+    return cfg.timeline_end if "commands" not in skip else 0.0
+
+
+def program_problems(cfg: ScenarioConfig, skip: Iterable[str] = ()) -> list[tuple[tuple[Any, ...], str, tuple[Any, ...]]]:
+    """`[program]` against the rest: one program per run, and a file or bundled name that exists.
+    Whether the file imports and names a program is found when the run starts (its code runs then)."""
+    from pathlib import Path
+
+    from sandbox.programs.loader import bundled_programs
+
+    spec = cfg.program
+    if spec is None or "program" in skip:
+        return []
+    out = []
+    if cfg.commands and "commands" not in skip:
+        out.append((("program",), "a scenario runs one program: either [program] or a [[commands]] timeline, not both "
+                    f"(got {len(cfg.commands)} commands)", CROSS))  # fmt: skip
+    if (spec.file is None) == (spec.bundled is None):
+        out.append((("program",), "needs exactly one of file and bundled (got "
+                    + ("both" if spec.file is not None else "neither") + ")", ()))
+    elif spec.bundled is not None and spec.bundled not in bundled_programs():
+        import difflib
+
+        near = difflib.get_close_matches(spec.bundled, list(bundled_programs()), n=1)
+        hint = f'did you mean "{near[0]}"? ' if near else ""
+        out.append((("program", "bundled"), f"no bundled program of that name; {hint}known: "
+                    f"{', '.join(bundled_programs())} (got {show(spec.bundled)})", ()))  # fmt: skip
+    elif spec.file is not None and not Path(spec.file).is_file():
+        out.append((("program", "file"), f"no such file (got {show(spec.file)})", ()))
+    return out
 
 
 def expect_at_problem(when: Any, end: float) -> str | None:

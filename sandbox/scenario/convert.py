@@ -21,6 +21,7 @@ from kinematics import Pose
 from sandbox import config as c
 from sandbox import geometry
 from sandbox.config import LAYERS
+from sandbox.programs.gamepad import FIELDS
 from sandbox.scenario import model as m
 from sandbox.checks import number_problem
 from sandbox.scenario.checks import config_problems, expect_at_problem, run_end
@@ -64,8 +65,26 @@ def _robot(r: m.Robot, u: c.Units) -> c.RobotConfig:
     if "camera" in r.model_fields_set:
         camera = c.CameraConfig(**_si(r.camera, base.camera or c.CameraConfig(), u))
     start = _pose(r.start, u)
+    imu = c.ImuConfig(**_si(r.imu, base.imu, u))
+    pods = tuple(c.OdometryPod(**_si(p, c.OdometryPod(p.name), u)) for p in r.odometry_pods) or base.odometry_pods
     return replace(base, **{**_si(r, base, u), "name": _given(r, "name", r.preset or base.name), "motor": motor, "camera": camera,
-                            "start": Pose(start["x"], start["y"], start["heading"])})  # fmt: skip
+                            "start": Pose(start["x"], start["y"], start["heading"]), "imu": imu, "odometry_pods": pods})  # fmt: skip
+
+
+def _program(p: BaseModel | None, source: str) -> c.ProgramConfig | None:
+    """The `[program]` table; a `file` is relative to the scenario file's folder."""
+    if p is None:
+        return None
+    file = p.file
+    if file is not None and not source.startswith("<") and source != SET_SOURCE:
+        file = str(Path(source).parent / file)
+    return c.ProgramConfig(file=file, bundled=p.bundled, class_name=getattr(p, "class"), params=dict(p.params),
+                           tick_timeout=float(p.tick_timeout))
+
+
+def _gamepad(g: BaseModel) -> c.GamepadEvent:
+    values = tuple((k, getattr(g, k)) for k in FIELDS if k in g.model_fields_set)
+    return c.GamepadEvent(at=float(g.at), pad=int(g.pad), values=values)
 
 
 def _obstacle(o: m.Box | m.Circle | m.Polygon, u: c.Units) -> c.Obstacle:
@@ -138,6 +157,7 @@ def to_config(s: m.Scenario, source: str, name: str, obstacle_names: Iterable[st
         units=u, sim=c.SimConfig(**sim), robot=_robot(s.robot, u), points=points,
         field=c.FieldConfig(**_si(s.field, c.FieldConfig(), u), obstacles=tuple(_obstacle(o, u) for o in s.field.obstacles)),
         commands=tuple(_command(x, u) for x in s.commands), render=_render(s.render),
+        program=_program(s.program, source), gamepad=tuple(_gamepad(g) for g in s.gamepad),
         expect=tuple(_expect(e, u, keys) for e in s.expect), settle=s.settle,
     )  # fmt: skip
 

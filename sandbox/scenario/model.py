@@ -14,11 +14,12 @@ import re
 from collections.abc import Mapping
 from typing import Annotated, Any, ClassVar, Literal
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, create_model, model_validator
 from pydantic_core import core_schema
 
 from sandbox.checks import bounds_text, fmt_number, number_problem
-from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS, SETTLE_LIMIT, Units
+from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS, SETTLE_LIMIT, TICK_TIMEOUT, Units
+from sandbox.programs.gamepad import BUTTONS, FIELDS, STICKS
 from sandbox.scenario.problems import LAST, choice_message, issue, issues, show, suggest
 
 PLAIN_NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
@@ -286,6 +287,21 @@ class Start(Table):
     heading: Angle = F(0, "Heading, counter-clockwise from field +x")
 
 
+class Imu(Table):
+    noise: Annotated[float, Num(ge=0, kind="angle", sane=(None, 2 * math.pi))] = F(0, "Heading reading noise, standard deviation (from seed)")  # noqa: E501
+    drift: Annotated[float, Num(kind="angle", sane=(-10.0, 10.0))] = F(0, "Constant gyro drift, angle per second")
+
+
+class OdometryPod(Table):
+    name: plain_name("must be a plain name (letters, digits, _), used as robot.pods[name] and in CSV columns", empty=False) = F(..., "Name: robot.pods[name], CSV column pod_<name>")  # type: ignore[valid-type]  # noqa: E501
+    x: Coord = F(0, "Mount x, robot frame")
+    y: Coord = F(0, "Mount y, robot frame")
+    heading: Angle = F(0, "Rolling direction, robot frame (0: forward, 90: leftward)")
+    wheel_radius: Size(0.001, 1.0) = F(None, "Tracking wheel radius [16 mm]")
+    cpr: Amount("counts", None, 1e6, ge=0) = F(2000, "Counts per tracking wheel revolution (0: exact angle in rad)")
+    noise: Annotated[float, Num(ge=0, kind="length", sane=(None, 1.0))] = F(0, "Reading noise, standard deviation (from seed)")  # noqa: E501
+
+
 class Robot(Table):
     preset: _preset("robot") = F(None, "A robot from `sandbox list` [the strafer's numbers]")  # type: ignore[valid-type]
     name: str = F(None, "Name in reports [the preset's]")
@@ -303,6 +319,8 @@ class Robot(Table):
     motor: Motor = F(Motor(), "The drive motors")
     camera: Camera = F(None, "A camera fixed to the robot [none]")
     start: Start = F(Start(), "Start pose")
+    imu: Imu = F(Imu(), "The IMU programs read: heading zeroed at the start")
+    odometry_pods: list[OdometryPod] = F([], "Tracking (dead) wheels programs read: robot.pods[name]")
 
 
 class Point(Table):
@@ -575,6 +593,38 @@ class Expect(Table):
         return out
 
 
+# ----------------------------------------------------------------------------- program, gamepad
+
+
+def _program_file(v):
+    return None if v.strip() and v.endswith(".py") else 'must name a Python file ending in ".py"'
+
+
+# Built from a dict: `class` is the key FTC students expect, and a Python keyword.
+Program = create_model("Program", __base__=Table, __doc__="The user's program that drives the robot.", **{
+    "file": (Annotated[str, Check(_program_file, after=True)], F(None, "A Python file, relative to the scenario file")),
+    "bundled": (str, F(None, "A bundled program by name (`sandbox list`); instead of file")),
+    "class": (str, F(None, "The program class [the file's only one]")),
+    "params": (dict[str, Any], F({}, "Keyword arguments of the class's constructor")),
+    "tick_timeout": (Amount("s", 0.001, 600.0), F(TICK_TIMEOUT, "Wall-time seconds one control tick may take")),
+})  # fmt: skip
+
+
+def _pad_field(name: str) -> tuple[Any, Any]:
+    if name in BUTTONS:
+        return bool, F(None, "true while held")
+    if name in STICKS:
+        return Power, F(None, "[-1, 1]" + ("; negative pushed forward" if name.endswith("_y") else "; positive right"))
+    return Annotated[float, Num(ge=0, le=1)], F(None, "[0, 1]")
+
+
+Gamepad = create_model("Gamepad", __base__=Table, __doc__="One [[gamepad]] entry: what a pad reads from `at` on.", **{
+    "at": (Annotated[float, Num(ge=0, unit="s", sane=(None, MAX_SECONDS))], F(..., "From this time on, seconds")),
+    "pad": (Annotated[int, Num(integer=True, ge=1, le=2)], F(1, "Which pad: 1 or 2")),
+    **{name: _pad_field(name) for name in FIELDS},
+})  # fmt: skip
+
+
 def _name(v):
     return issue('must not be empty (got "")') if not v.strip() else None
 
@@ -591,7 +641,9 @@ class Scenario(Table):
     robot: Robot = F(Robot(), "The robot")
     points: list[Point] = F([], "Field points followed in the robot (and camera) frame every tick")
     commands: list[Command] = F([], "The timeline: each entry exactly one of power, drive, goto, wait")
-    duration: Seconds = F(None, "Seconds to simulate [the end of the timeline]")
+    program: Program = F(None, "A Python program that drives the robot, instead of [[commands]]")  # type: ignore[valid-type]
+    gamepad: list[Gamepad] = F([], "Gamepad input over time, for TeleOp programs: at, pad, any gamepad fields")  # type: ignore[valid-type]
+    duration: Seconds = F(None, "Seconds to simulate [the end of the timeline; a program: until it ends, at most 30 s]")
     settle: bool = F(False, f'Run on at zero power after the end until the robot is still, at most {SETTLE_LIMIT:g} s, so "end" checks a resting robot')  # noqa: E501
     render: Render = F(Render(), "What to draw and export")
     expect: list[Expect] = F([], "What the run must show: at a time, any of the quantities, within tolerance")
