@@ -138,7 +138,7 @@ def test_list_shows_scenarios_and_presets(capsys):
     assert main(["list"]) == 0
     lines = capsys.readouterr().out.splitlines()
     kinds = {line.split()[0] for line in lines}
-    assert kinds == {"scenario", "robot", "motor"}
+    assert kinds == {"scenario", "program", "robot", "motor"}
     assert any(line.split()[:2] == ["scenario", "default"] for line in lines)
     assert any(line.split()[:2] == ["robot", "strafer"] for line in lines)
     assert any(line.split()[:2] == ["motor", "gobilda-5203-312"] for line in lines)

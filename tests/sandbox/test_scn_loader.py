@@ -306,8 +306,8 @@ CMD = "\n[[commands]]\nwait = 1\n"
         ),
         pytest.param(
             "colour = 1" + CMD,
-            ["demo.toml: colour: unknown key; valid keys here: commands, description, duration, expect, field, name, "
-             "points, render, robot, seed, settle, sim, units (got 1)"],
+            ["demo.toml: colour: unknown key; valid keys here: commands, description, duration, expect, field, gamepad, "
+             "name, points, program, render, robot, seed, settle, sim, units (got 1)"],
             id="unknown-key-no-near-match",
         ),  # fmt: skip
         pytest.param(
@@ -487,7 +487,8 @@ def test_bundled_scenarios_all_validate():
         ),
         pytest.param(
             "[robot]\nheading = 90" + CMD,
-            ["demo.toml: robot.heading: unknown key; 'heading' belongs in [robot.camera] or in [robot.start] (got 90)"],
+            ["demo.toml: robot.heading: unknown key; 'heading' belongs in [robot.camera], in [robot.start] or in "
+             "[[robot.odometry_pods]] (got 90)"],
             id="nested-table-first",
         ),
         pytest.param(
