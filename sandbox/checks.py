@@ -34,7 +34,7 @@ def fmt_number(x: float) -> str:
     >>> fmt_number(72.0), fmt_number(0.004166), fmt_number(1e-300)
     ('72', '0.004166', '1e-300')
     """
-    if math.isfinite(x) and float(x).is_integer() and abs(x) < 1e16:
+    if math.isfinite(x) and float(x).is_integer():
         return str(int(x))
     return f"{x:.4g}"
 

@@ -21,23 +21,28 @@ run on every part that read cleanly.
     ...
     sandbox.scenario.problems.ScenarioError: demo.toml: commands[0].power[1]: must be within [-1, 1] (got 1.5)
 
-Adding a key is two lines:
+Adding a key is one model field, plus at most one conversion line:
 
-1. one model field in `model.py`, in the file's units, with its bounds and a description::
+1. the field, on its table in `model.py`, in the file's units, with its bounds and a
+   description::
 
        class Robot(Table):
            ...
-           track_slip: Annotated[float, Num(ge=0, le=1)] = Field(0, description="Rollers' slip ratio")
+           track_slip: Amount("", ge=0, le=1) = F(0, "Rollers' slip ratio")
 
-   `Num` is the one number check (finite, bounds, `integer`, a `cap` such as MAX_SECONDS);
-   `choice(...)` a fixed set of words, `plain_name(...)`, `Check(test)` anything else; a
-   new table is a `Table` subclass (set `_inline = True` for an inline table);
-2. one conversion line in `convert.py`, where the SI config is built:
-   ``track_slip=_given(r, "track_slip", base.track_slip)`` (or ``si.length(r, key, default_si)``
-   / ``si.angle(...)`` for a length or an angle), plus the field on the config dataclass.
+   `Num` is the one number check (finite, bounds, `integer`, `kind="length"`/`"angle"` for a
+   quantity in the file's units, `sane=(lo, hi)` SI bounds for the physics); `Coord`, `Angle`,
+   `Size(lo, hi)`, `Amount(unit, lo, hi)`, `Seconds` are the common ones; `choice(...)` a
+   fixed set of words, `plain_name(...)`, `Check(test)` anything else. A new table is a
+   `Table` subclass (`_inline = True` for an inline table such as `{ x, y }`).
+2. the conversion: `convert._si` copies every key whose name the config dataclass also has
+   (lengths and angles converted by their kind, defaults from the preset or the dataclass),
+   so a key named as its config field needs no line at all; otherwise one line in
+   `convert.py` where that table's config is built. `to_document` is the way back (for
+   `check_config`): a renamed key needs its line there too.
 
-A check across fields goes in `checks.config_problems`. Then `sandbox schema` rewrites
-`assets/scenario.schema.json` and the README table (tests fail until you do).
+A check across fields goes in `checks.config_problems`. Then run `sandbox schema --write`,
+which rewrites `assets/scenario.schema.json` and the README key table (tests fail until then).
 """
 
 from sandbox.config import MAX_SECONDS

@@ -135,7 +135,7 @@ def config_problems(
             if when != "end" and when > cfg.end_time + 1e-9:
                 add(("render", "snapshots", i), f"must be within the run, 0 to {fmt_number(cfg.end_time)} s (got {fmt_number(when)})", CROSS)
 
-    if not skip & {"sim", "robot", "commands", "duration", "field.obstacles"}:
+    if not out and not skip & {"sim", "robot", "commands", "duration"}:  # the work of a run that is otherwise fine
         out.extend(work_problems(cfg))
     for i, c in enumerate(cfg.commands if not skip & {"sim", "commands"} else ()):
         seconds, key = (c.timeout, "timeout") if isinstance(c, GotoCommand) else (c.duration, "wait" if isinstance(c, WaitCommand) else "duration")
@@ -192,8 +192,8 @@ def work_problems(cfg: ScenarioConfig) -> list[tuple[tuple[Any, ...], str, tuple
     if substeps > MAX_SUBSTEPS:
         return [(("robot", "motor"), f"with free_speed_rpm = {fmt_number(motor.free_speed_rpm)} and stall_torque = "
                  f"{fmt_number(motor.stall_torque)} N m the wheel model needs {substeps} substeps per physics step at "
-                 f"sim.physics_hz = {fmt_number(sim.physics_hz)} (at most {MAX_SUBSTEPS}): a slower motor or wheel, or a "
-                 "higher physics_hz", CROSS)]  # fmt: skip
+                 f"sim.physics_hz = {fmt_number(sim.physics_hz)} (at most {MAX_SUBSTEPS}): a slower motor, a smaller wheel "
+                 "or robot (robot.wheel_radius, length, width), or a higher physics_hz", CROSS)]  # fmt: skip
     steps, bodies = cfg.end_time * sim.physics_hz, ROBOT_BODIES + len(cfg.field.obstacles)
     work = steps * substeps * bodies
     out = []

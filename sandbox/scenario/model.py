@@ -56,9 +56,11 @@ class Num:
             raise issue(f"{problem} (got {show(value)})")
         number = int(value) if self.integer else float(value)
         # The bounds in the file's units, as the message writes them, so the message and the check agree.
-        # A tenth of a percent of slack, so a value at a bound in inches is still inside in metres.
+        # A length or angle gets a tenth of a percent of slack, so a value at a bound in inches
+        # is still inside in metres.
         lo, hi = (None if b is None else float(fmt_number(b / self.factor(units))) for b in self.sane)
-        if (lo is not None and not number >= lo - abs(lo) * 1e-3) or (hi is not None and not number <= hi + abs(hi) * 1e-3):
+        slack = 1e-3 if self.kind else 0.0
+        if (lo is not None and not number >= lo - abs(lo) * slack) or (hi is not None and not number <= hi + abs(hi) * slack):
             unit = {"length": units.length, "angle": units.angle}.get(self.kind, self.unit)
             where = f"within [{fmt_number(lo)}, {fmt_number(hi)}]" if lo is not None and hi is not None else (
                 f"at least {fmt_number(lo)}" if lo is not None else f"at most {fmt_number(hi)}")  # fmt: skip

@@ -36,7 +36,8 @@ CASES = [
                  "robot.motor.stall_torque: must be within [0.001, 1000] N m (got 1000000.0)", id="stall-torque-1e6"),
     pytest.param("[robot.motor]\nstall_torque = 1000\nfree_speed_rpm = 1" + CMD,
                  "robot.motor: with free_speed_rpm = 1 and stall_torque = 1000 N m the wheel model needs 39789 substeps per "
-                 "physics step at sim.physics_hz = 240 (at most 100): a slower motor or wheel, or a higher physics_hz",
+                 "physics step at sim.physics_hz = 240 (at most 100): a slower motor, a smaller wheel or robot (robot.wheel_radius, "
+                 "length, width), or a higher physics_hz",
                  id="substeps-capped"),
     pytest.param("duration = 3600\n[sim]\nphysics_hz = 100000\ncontrol_hz = 50" + CMD,
                  "sim.physics_hz: the run is 360000000 physics steps x 1 substeps x 10 bodies = 3.6e+09 body-steps, over the "
