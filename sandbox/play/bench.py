@@ -14,10 +14,10 @@ import statistics
 import time
 
 from sandbox.play.browser import find_chromium, launch
-from sandbox.play.live import TELEOP, LiveRun
+from sandbox.play.live import LiveRun
 from sandbox.play.server import PlayServer, ServerThread
 from sandbox.programs import GamepadState
-from sandbox.scenario import DEFAULT_SCENARIO, load_scenario, read_scenario_data
+from sandbox.scenario import DEFAULT_SCENARIO
 
 
 def _percentile(values: list[float], q: float) -> float:
@@ -33,13 +33,12 @@ def play_benchmark(seconds: float = 6.0, scenario: str = DEFAULT_SCENARIO, *, dr
     """
     from playwright.sync_api import sync_playwright
 
-    data, _, _ = read_scenario_data(scenario)
-    run = LiveRun(load_scenario(scenario), {"bundled": TELEOP})
+    run = LiveRun.open(scenario)
     run.set_input(1, GamepadState(left_stick_y=-0.6, right_stick_x=0.35))
     for _ in range(round(driven_before * run.sim.control_hz)):
         run.step()
     run.set_input(1, GamepadState())
-    server = PlayServer(run, data, out_root="out")
+    server = PlayServer(run, out_root="out")
     with ServerThread(server) as url, sync_playwright() as playwright:
         browser = launch(playwright)
         try:

@@ -9,44 +9,23 @@ import signal
 import sys
 import webbrowser
 from pathlib import Path
-from typing import Any
 
 from sandbox.interrupt import SIGNALS, Terminated
-from sandbox.play.live import TELEOP, LiveRun
+from sandbox.play.live import LiveRun
 from sandbox.play.server import LOOPBACK, PlayServer
-from sandbox.scenario import DEFAULT_SCENARIO, Problem, ScenarioError, load_scenario, read_scenario_data
+from sandbox.scenario import DEFAULT_SCENARIO, Problem, ScenarioError
 
-
-
-def program_table(option: str | None, source_data: dict[str, Any], scenario_path: Path) -> dict[str, Any]:
-    """The `[program]` table the live run uses: `--program FILE[:Class]`, else the
-    scenario's own `[program]`, else the bundled TeleOp. A `file` is made absolute (a save
-    writes it relative to its own folder)."""
-    if option:
-        file, _, cls = option.partition(":")
-        path = Path(file)
-        if not path.is_file():
-            raise ScenarioError(Problem("--program", "", f"no such file {file!r}"))
-        table: dict[str, Any] = {"file": str(path.resolve())}
-        if cls:
-            table["class"] = cls
-        return table
-    table = dict(source_data.get("program") or {})
-    if not table:
-        return {"bundled": TELEOP, "params": {"field_centric": False}}
-    if "file" in table:
-        table["file"] = str((scenario_path.parent / table["file"]).resolve())
-    return table
 
 
 def play(args: argparse.Namespace) -> int:
     """Serve the page until Ctrl-C (exit 130, via `sandbox.cli.main`)."""
-    name = args.scenario or DEFAULT_SCENARIO
-    data, _, path = read_scenario_data(name)
-    config = load_scenario(name)
-    program = program_table(args.program, data, path)
-    run = LiveRun(config, program)
-    server = PlayServer(run, data, out_root=Path(args.out), video=args.video)
+    try:
+        run = LiveRun.open(args.scenario or DEFAULT_SCENARIO, args.program)
+    except ScenarioError:
+        raise
+    except ValueError as err:  # a program file that does not import, a class that is not there
+        raise ScenarioError(Problem(args.program or str(args.scenario or DEFAULT_SCENARIO), "", str(err))) from None
+    server = PlayServer(run, out_root=Path(args.out), video=args.video)
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("sandbox play: %(message)s"))
     logger = logging.getLogger("sandbox.play")

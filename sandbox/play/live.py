@@ -9,56 +9,52 @@ switches on that rising edge, and the press is in the recording like any other.
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from sandbox.config import MAX_SECONDS, ScenarioConfig
 from sandbox.play.timeline import PADS, GamepadRecorder
-from sandbox.programs import GamepadState
+from sandbox.programs import GamepadState, ProgramError
+from sandbox.scenario import Problem, ScenarioError, parse_scenario, read_scenario_data
 from sandbox.simulation import Simulation
 
 TELEOP = "teleop"
 """The bundled program live play runs when neither the scenario nor `--program` names one."""
 
-
-def live_config(config: ScenarioConfig) -> ScenarioConfig:
-    """The scenario as live play runs it: as long as a run may last (the person at the
-    keyboard decides when it ends; a save records how long it was)."""
-    return dataclasses.replace(config, duration=MAX_SECONDS, commands=())
-
-
-# --- temporary: until sandbox.programs' Simulation(config, program=...) and the bundled
-# TeleOp land, a plain Simulation whose powers come from gamepad1 as the TeleOp will do it.
-class _TeleOpSimulation(Simulation):
-    def __init__(self, config: ScenarioConfig, field_centric: bool = False):
-        self._pads = {pad: GamepadState() for pad in PADS}
-        self._field_centric = bool(field_centric)
-        self._back = False
-        self.telemetry: dict[str, Any] = {}
-        super().__init__(config)
-
-    def set_gamepad(self, pad: int, state: GamepadState) -> None:
-        self._pads[pad] = state
-
-    def _control(self, pose):
-        from sandbox.config import DriveCommand
-
-        pad = self._pads[1]
-        if pad.back and not self._back:
-            self._field_centric = not self._field_centric
-        self._back = pad.back
-        command = DriveCommand(forward=-pad.left_stick_y, strafe=-pad.left_stick_x, turn=-pad.right_stick_x,
-                               frame="field" if self._field_centric else "robot")
-        twist = (self.drivetrain.vx, self.drivetrain.vy, self.drivetrain.omega)
-        self.drivetrain.set_powers(self.controller._powers(command, pose, twist, None))
-        self.telemetry = {"mode": "field-centric" if self._field_centric else "robot-centric",
-                          "forward": command.forward, "strafe": command.strafe, "turn": command.turn}
-# --- end temporary
+REPLACED_KEYS = ("commands", "gamepad", "expect", "program", "duration")
+"""Scenario keys live play sets itself: the program and the input are live, the run lasts
+until the person at the keys stops (a save records how long it was), and expectations
+belong to the saved drive."""
 
 
-def _default_simulation(config: ScenarioConfig, program: Mapping[str, Any]) -> Simulation:
-    return _TeleOpSimulation(config, bool(program.get("params", {}).get("field_centric", False)))
+def program_table(option: str | None, source_data: Mapping[str, Any], scenario_path: Path) -> dict[str, Any]:
+    """The `[program]` table the live run uses: `--program FILE[:Class]`, else the
+    scenario's own `[program]`, else the bundled TeleOp. A `file` is made absolute (a save
+    writes it relative to its own folder)."""
+    if option:
+        file, _, cls = option.partition(":")
+        path = Path(file)
+        if not path.is_file():
+            raise ScenarioError(Problem("--program", "", f"no such file {file!r}"))
+        table: dict[str, Any] = {"file": str(path.resolve())}
+        if cls:
+            table["class"] = cls
+        return table
+    table = dict(source_data.get("program") or {})
+    if not table:
+        return {"bundled": TELEOP}
+    if isinstance(table.get("file"), str):
+        table["file"] = str((scenario_path.parent / table["file"]).resolve())
+    return table
+
+
+def live_data(source_data: Mapping[str, Any], program: Mapping[str, Any]) -> dict[str, Any]:
+    """The scenario document as live play runs it (see `REPLACED_KEYS`)."""
+    data = {key: value for key, value in source_data.items() if key not in REPLACED_KEYS}
+    data["program"] = dict(program)
+    data["duration"] = MAX_SECONDS
+    return data
 
 
 class LiveRun:
@@ -66,33 +62,48 @@ class LiveRun:
 
     Parameters
     ----------
-    config : ScenarioConfig
-        The scenario (its duration and command timeline are not used: see `live_config`).
-    program : mapping
-        The `[program]` table that names what drives the robot, as a saved file will hold it.
-    make_simulation : callable, optional
-        (config, program table) -> Simulation.
+    source_data : mapping
+        The scenario file as read (`sandbox.scenario.read_scenario_data`).
+    scenario_path : path
+        Where it was read from (names it in errors; a relative program file starts there).
+    program : mapping, optional
+        The `[program]` table that drives the robot (default: `program_table(None, ...)`).
     """
 
-    def __init__(self, config: ScenarioConfig, program: Mapping[str, Any],
-                 make_simulation: Callable[[ScenarioConfig, Mapping[str, Any]], Simulation] = _default_simulation):
-        self.scenario = config
-        self.config = live_config(config)
-        self.program = dict(program)
-        self._make = make_simulation
+    def __init__(self, source_data: Mapping[str, Any], scenario_path: str | Path,
+                 program: Mapping[str, Any] | None = None):
+        self.source_data = dict(source_data)
+        self.scenario_path = Path(scenario_path)
+        self.program = dict(program if program is not None else program_table(None, source_data, self.scenario_path))
+        self.config = parse_scenario(live_data(self.source_data, self.program), str(self.scenario_path),
+                                     default_name=self.scenario_path.stem)
         self.reset()
+
+    @classmethod
+    def open(cls, scenario: str | Path, program_option: str | None = None) -> LiveRun:
+        """The live run of a scenario file or bundled name, driven by `--program FILE[:Class]`
+        or the scenario's program or the bundled TeleOp."""
+        data, _, path = read_scenario_data(scenario)
+        return cls(data, path, program_table(program_option, data, path))
+
+    @property
+    def scenario(self) -> ScenarioConfig:
+        return self.config
 
     def reset(self) -> None:
         """Back to t = 0 with the pads at rest and an empty recording."""
-        self.sim = self._make(self.config, self.program)
+        self.sim = Simulation(self.config)
         self.recorder = GamepadRecorder()
         self.ticks = 0
+        self.error: ProgramError | None = None
+        """Why the program stopped the run, if it did (the run is then done)."""
         self._input = {pad: GamepadState() for pad in PADS}
         self._input_seq = 0
         self.applied_seq = 0
         """The sequence number of the last input message a tick has read."""
         self._back_press = 0  # 2: hold back down at the next tick; 1: let it go at the one after
-        self.field_centric = bool(self.program.get("params", {}).get("field_centric", False))
+        self.field_centric = bool(self.config.program.params.get("field_centric", False)) \
+            if self.config.program is not None else False
 
     @property
     def time(self) -> float:
@@ -100,7 +111,7 @@ class LiveRun:
 
     @property
     def done(self) -> bool:
-        return self.sim.done
+        return self.sim.done or self.error is not None
 
     @property
     def rows(self) -> int:
@@ -127,7 +138,7 @@ class LiveRun:
 
     def step(self) -> None:
         """Run one control tick with the input held now."""
-        if self.sim.done:
+        if self.done:
             return
         tick = self.ticks + 1
         for pad in PADS:
@@ -140,7 +151,10 @@ class LiveRun:
         if self._back_press:
             self._back_press -= 1
         self.applied_seq = self._input_seq
-        self.sim.step()
+        try:
+            self.sim.step()
+        except ProgramError as err:  # the row is recorded; the run stops here
+            self.error = err
         self.ticks = tick
 
     def pad_state(self, pad: int) -> GamepadState:
@@ -148,5 +162,5 @@ class LiveRun:
         return self.recorder.held(pad)
 
     def telemetry(self) -> dict[str, Any]:
-        """The program's telemetry after the last tick."""
-        return dict(getattr(self.sim, "telemetry", {}) or {})
+        """The program's telemetry after the last tick (none for a command timeline)."""
+        return dict(self.sim.robot.telemetry) if self.sim.robot is not None else {}

@@ -26,14 +26,12 @@ import tomlkit
 from sandbox.atomic import atomic_dir, write_text_atomic
 from sandbox.config import ScenarioConfig
 from sandbox.expect import evaluate_expectations, final_state, write_summary
-from sandbox.play.live import LiveRun
+from sandbox.play.live import REPLACED_KEYS, LiveRun
 from sandbox.trajectory import Trajectory
 
 EXPECT_TOLERANCE = {"position": 1.0, "heading": 2.0}
 """The saved `[[expect]]`'s tolerance in the file's units (the scenario default's numbers):
 the replay itself is exact; this is how far a change to the code may move the drive."""
-
-_DROPPED_KEYS = ("commands", "gamepad", "expect", "program", "duration")
 
 
 def _safe_name(name: str) -> str:
@@ -62,7 +60,7 @@ def saved_scenario(drive: Drive, source_data: Mapping[str, Any], folder: Path) -
     (a program `file` is written relative to it).
     """
     config, trajectory = drive.scenario, drive.trajectory
-    data = {key: value for key, value in source_data.items() if key not in _DROPPED_KEYS}
+    data = {key: value for key, value in source_data.items() if key not in REPLACED_KEYS}
     data["name"] = f"{config.name}-live"
     data["description"] = (f"A live drive of {config.name!r} saved by `sandbox play`: "
                            "`sandbox run` on this file replays it bit for bit.")

@@ -131,8 +131,6 @@ class PlayServer:
     ----------
     run : LiveRun
         The run the page drives.
-    source_data : mapping
-        The scenario file as read (a save starts from it).
     out_root : path
         Where saves go (`out_root/NAME-live-<time>/`).
     video : bool
@@ -143,11 +141,10 @@ class PlayServer:
         Layers drawn at first (default: the scenario's).
     """
 
-    def __init__(self, run: LiveRun, source_data: Mapping[str, Any], *, out_root: str | Path = "out",
+    def __init__(self, run: LiveRun, *, out_root: str | Path = "out",
                  video: bool = False, fps: float = 30.0, layers: Iterable[str] | None = None,
                  token: str | None = None) -> None:
         self.run = run
-        self.source_data = source_data
         self.out_root = Path(out_root)
         self.video = video
         self.fps = float(fps)
@@ -418,7 +415,7 @@ class PlayServer:
         loop = asyncio.get_running_loop()
         try:
             folder = await loop.run_in_executor(
-                None, lambda: save_live_run(drive, self.source_data, self.out_root, video=self.video))
+                None, lambda: save_live_run(drive, self.run.source_data, self.out_root, video=self.video))
         except OSError as err:
             log.error("could not save: %s", err)
             reply = {"type": "error", "text": f"Could not save: {err.strerror or err} ({err.filename})"}
@@ -443,6 +440,7 @@ class PlayServer:
             "tick": run.ticks,
             "running": clock.running,
             "done": run.done,
+            "error": None if run.error is None else str(run.error).splitlines()[0][:200],
             "speed": clock.speed,
             "rate": clock.measured(now),
             "input_seq": run.applied_seq,
@@ -481,6 +479,10 @@ class PlayServer:
                 if run.done:
                     clock.pause()
                     self._dirty = True
+                    if run.error is not None:
+                        log.warning("the program stopped the run:\n%s", run.error)
+                        if self.controller is not None:
+                            await self._send(self.controller, {"type": "error", "text": str(run.error)})
                     break
             clock.note(now, run.ticks)
             stale = run.rows != self._shown_rows

@@ -9,7 +9,7 @@ import pytest
 
 from sandbox.play import LiveRun, PlayServer, ServerThread
 from sandbox.play.browser import find_chromium, launch
-from sandbox.scenario import load_scenario, read_scenario_data
+from sandbox.scenario import load_scenario
 
 CHROMIUM = find_chromium()
 pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no Chromium found (apt-get install chromium)")
@@ -37,9 +37,7 @@ def browser():
 def live(tmp_path):
     path = tmp_path / "open-field.toml"
     path.write_text(SCENARIO)
-    data, _, _ = read_scenario_data(path)
-    run = LiveRun(load_scenario(path), {"bundled": "teleop", "params": {"field_centric": False}})
-    thread = ServerThread(PlayServer(run, data, out_root=tmp_path / "out"))
+    thread = ServerThread(PlayServer(LiveRun.open(path), out_root=tmp_path / "out"))
     with thread as url:
         yield thread, url
 
@@ -165,3 +163,42 @@ def test_a_second_tab_only_watches_and_garbage_from_a_script_leaves_the_server_r
     assert first.evaluate("window.sandboxPlay.role") == "controller"
     second.close()
     first.close()
+
+
+def test_a_drive_saved_with_ctrl_s_replays_with_sandbox_run_to_the_same_end_pose_bit_for_bit(browser, live, tmp_path):
+    import numpy as np
+
+    from sandbox.cli import main
+    from sandbox.simulation import Simulation
+
+    thread, url = live
+    page = open_page(browser, url, GAMEPAD)
+    page.keyboard.down("w")
+    time.sleep(0.4)
+    page.keyboard.down("Shift")
+    page.keyboard.down("q")
+    time.sleep(0.3)
+    page.keyboard.up("q")
+    page.keyboard.up("Shift")
+    page.keyboard.up("w")
+    page.keyboard.press("f")  # field-centric from here on
+    page.evaluate("window.__pad.axes = [0.4, -0.7, 0, 0]; window.__pad.buttons[0] = {pressed: true, value: 1}")
+    time.sleep(0.4)
+    page.evaluate("window.__pad.axes = [0, 0, 0, 0]; window.__pad.buttons[0] = {pressed: false, value: 0}")
+    page.keyboard.press("Control+s")
+    page.wait_for_function("window.sandboxPlay.saved", timeout=15000)
+    saved = page.evaluate("window.sandboxPlay.saved")
+    assert "sandbox run" in page.locator("#saved").inner_text()
+    live_rows = thread.call(lambda: thread.server.run.sim.trajectory())
+    page.close()
+
+    out = tmp_path / "replay"
+    assert main(["run", saved["scenario"], "--no-video", "--quiet", "--out", str(out)]) == 0
+    replay = Simulation(load_scenario(saved["scenario"])).run()
+    n = len(replay)
+    assert replay.t[-1] == saved["t"]
+    for name in ("t", "pose", "twist", "powers", "wheel_angles"):
+        np.testing.assert_array_equal(getattr(replay, name), getattr(live_rows, name)[:n], err_msg=name)
+    entries = load_scenario(saved["scenario"]).gamepad
+    assert any(dict(e.values).get("back") for e in entries)  # the centric toggle is in the recording
+    assert any(dict(e.values).get("a") for e in entries)  # and the gamepad's button

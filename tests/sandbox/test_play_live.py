@@ -101,7 +101,7 @@ def test_a_machine_that_needs_25_ms_per_20_ms_tick_reads_as_0_8x_real_time():
 
 
 def test_a_tap_of_the_centric_toggle_holds_back_for_exactly_one_tick():
-    run = LiveRun(load_scenario("default"), {"bundled": "teleop", "params": {"field_centric": False}})
+    run = LiveRun.open("default")
     run.set_input(1, GamepadState(left_stick_y=-1.0), seq=4)
     run.step()
     assert run.applied_seq == 4
@@ -114,3 +114,33 @@ def test_a_tap_of_the_centric_toggle_holds_back_for_exactly_one_tick():
         {"at": 0.06, "pad": 1, "back": False}]
     run.reset()
     assert (run.ticks, run.time, run.recorder.changes, run.field_centric) == (0, 0.0, (), False)
+
+
+def test_a_saved_drive_replays_bit_for_bit_and_checks_as_a_regression_test(tmp_path):
+    from sandbox.cli import main
+    from sandbox.play.save import Drive, save_live_run
+    import numpy as np
+
+    run = LiveRun.open("default")
+    rng = np.random.default_rng(7)
+    for tick in range(300):  # six seconds of a driver fiddling with the sticks, toggling once
+        if tick % 9 == 0:
+            run.set_input(1, GamepadState(left_stick_x=float(rng.uniform(-1, 1)),
+                                          left_stick_y=float(rng.uniform(-1, 1)),
+                                          right_stick_x=float(rng.choice([0.0, rng.uniform(-1, 1)]))))
+        if tick == 150:
+            run.press_back()
+        run.step()
+    live = run.sim.trajectory()
+    folder = save_live_run(Drive.of(run), run.source_data, tmp_path / "out")
+    scenario = folder / "default-live.toml"
+    assert sorted(p.name for p in folder.iterdir()) == ["default-live.toml", "summary.json", "trajectory.csv"]
+    assert main(["run", str(scenario), "--no-video", "--quiet", "--out", str(tmp_path / "replay")]) == 0
+    assert (tmp_path / "replay" / "trajectory.csv").read_bytes() == (folder / "trajectory.csv").read_bytes()
+    replay = load_scenario(scenario)
+    from sandbox.simulation import Simulation
+
+    again = Simulation(replay).run()
+    for name in ("t", "pose", "twist", "powers", "wheel_angles", "odometry"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(live, name), err_msg=name)
+    assert main(["check", str(scenario)]) == 0

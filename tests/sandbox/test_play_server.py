@@ -11,13 +11,10 @@ import pytest
 
 from sandbox.play import LiveRun, PlayServer
 from sandbox.play.server import MAX_IN_FLIGHT, MAX_MESSAGE, WS_LIMIT
-from sandbox.scenario import load_scenario, read_scenario_data
 
 
 def make_server(tmp_path, scenario="default"):
-    data, _, _ = read_scenario_data(scenario)
-    run = LiveRun(load_scenario(scenario), {"bundled": "teleop", "params": {"field_centric": False}})
-    return PlayServer(run, data, out_root=tmp_path / "out")
+    return PlayServer(LiveRun.open(scenario), out_root=tmp_path / "out")
 
 
 def serve(tmp_path, body):

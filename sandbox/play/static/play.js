@@ -119,9 +119,14 @@
 
   function showStatus(h) {
     $("time").textContent = h.t.toFixed(2);
-    setState(h.done ? "finished" : h.running ? "running" : "paused", h.done ? "" : h.running ? "running" : "paused");
+    setState(h.error ? "program error" : h.done ? "finished" : h.running ? "running" : "paused",
+      h.error ? "error" : h.done ? "" : h.running ? "running" : "paused");
     const rate = $("rate");
-    if (!h.running) { rate.textContent = h.done ? "the run reached its one-hour limit: save or reset" : `speed ${h.speed}x`; rate.className = ""; }
+    if (!h.running) {
+      rate.textContent = h.error ? "the program stopped the run: Save keeps it, Reset starts over"
+        : h.done ? "the run reached its one-hour limit: save or reset" : `speed ${h.speed}x`;
+      rate.className = "";
+    }
     else if (h.rate === null) { rate.textContent = "measuring…"; rate.className = ""; }
     else {
       const behind = h.rate < 0.95 * h.speed;
