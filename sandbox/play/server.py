@@ -419,6 +419,9 @@ class PlayServer:
         except OSError as err:
             log.error("could not save: %s", err)
             reply = {"type": "error", "text": f"Could not save: {err.strerror or err} ({err.filename})"}
+        except Exception as err:  # noqa: BLE001 - a save that fails must not take the server with it
+            log.exception("could not save")
+            reply = {"type": "error", "text": f"Could not save: {err}"}
         else:
             scenario = next(folder.glob("*.toml"))
             log.info("saved %s (replay: sandbox run %s)", folder, scenario)

@@ -25,7 +25,7 @@ from sandbox.render.panel import Hud
 from sandbox.render.labels import LabelPlacer, around_point, beside_tip
 from sandbox.render.layout import ONE, FrameLayout, to_fixed
 from sandbox.render.marks import Lanes, Marks
-from sandbox.render.sampling import FrameState, TrajectorySampler
+from sandbox.render.sampling import FrameState, TrajectorySampler, append_rows
 from sandbox.render.sketch import RobotSketch
 from sandbox.render.style import Sizes
 from sandbox.trajectory import Trajectory
@@ -116,6 +116,7 @@ class Renderer:
         self._points_field = np.array([(p.x, p.y) for p in config.points], dtype=float).reshape(-1, 2)
         self._points_px = to_fixed(self.layout.to_pixels(self._points_field))
         self._trail_px = to_fixed(self.layout.to_pixels(self._sampler.poses[:, :2]))
+        self._spare: dict[str, np.ndarray] = {}  # room for `extend` to grow into
         self._timeline = CommandTimeline(config.commands, trajectory.outcomes)
         self._commands = CommandDrawing(self._timeline, self.layout, self.sizes, config.robot.length)
         self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes, self.layers,
@@ -151,7 +152,7 @@ class Renderer:
         self._sampler.extend(rows)
         if rows.outcomes:  # every command so far, the running one up to these rows
             self._timeline.update(rows.outcomes)
-        self._trail_px = np.concatenate([self._trail_px, to_fixed(self.layout.to_pixels(rows.pose[:, :2]))])
+        self._trail_px = append_rows(self._spare, "trail", self._trail_px, to_fixed(self.layout.to_pixels(rows.pose[:, :2])))
 
     def frame_times(self) -> np.ndarray:
         """The video's frame times in seconds: k / fps for k = 0 .. floor(T * fps)."""

@@ -66,13 +66,27 @@ def _unwrap_last(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def _joined_angles(head: np.ndarray, tail: np.ndarray) -> np.ndarray:
-    """`head` then `tail` (N, ..., 3) along time, the tail's angles moved by whole turns to
-    continue from the head's last row."""
+def _turned_to_follow(head: np.ndarray, tail: np.ndarray) -> np.ndarray:
+    """`tail` (M, ..., 3) with its angles moved by whole turns to continue from `head`'s
+    last row."""
     turns = np.round((head[-1, ..., 2] - tail[0, ..., 2]) / (2.0 * math.pi))
     tail = tail.copy()
     tail[..., 2] += 2.0 * math.pi * turns
-    return np.concatenate([head, tail])
+    return tail
+
+
+def append_rows(spare: dict[str, np.ndarray], name: str, head: np.ndarray, tail: np.ndarray) -> np.ndarray:
+    """`head` then `tail` along axis 0, as a view into a buffer kept in `spare[name]` that
+    doubles when full: appending a few rows at a time costs the rows appended, not the
+    length so far (`head` must be the view this returned last time, or the first array)."""
+    n, m = head.shape[0], tail.shape[0]
+    buffer = spare.get(name)
+    if buffer is None or buffer.shape[0] < n + m or buffer.shape[1:] != head.shape[1:]:
+        buffer = np.empty((max(64, 2 * (n + m)),) + head.shape[1:], dtype=head.dtype)
+        buffer[:n] = head
+        spare[name] = buffer
+    buffer[n:n + m] = tail
+    return buffer[:n + m]
 
 
 def _check_shape(name: str, a: np.ndarray | None, shape: tuple[int, ...]) -> None:
@@ -91,7 +105,7 @@ class TrajectorySampler:
         At least one row; `t` strictly increasing.
     """
 
-    __slots__ = ("_t", "_pose", "_twist", "_wheel_speeds", "_wheel_forces", "_slip", "_powers", "_odometry",
+    __slots__ = ("_spare", "_t", "_pose", "_twist", "_wheel_speeds", "_wheel_forces", "_slip", "_powers", "_odometry",
                  "_contacts", "_obstacles", "_in_view")
 
     def __init__(self, trajectory: Trajectory) -> None:
@@ -109,6 +123,7 @@ class TrajectorySampler:
             _check_shape(name, getattr(trajectory, name), shape)
         if trajectory.points_in_view is not None:
             _check_shape("points_in_view", trajectory.points_in_view, (n, p))
+        self._spare: dict[str, np.ndarray] = {}  # room to grow into (see `extend`)
         self._t = t
         self._pose = _unwrap_last(trajectory.pose)
         self._twist = np.asarray(trajectory.twist, dtype=float)
@@ -136,18 +151,15 @@ class TrajectorySampler:
         tail = TrajectorySampler(rows)
         if tail._t[0] <= self._t[-1]:
             raise ValueError(f"rows must start after t = {float(self._t[-1])!r} s, got t = {float(tail._t[0])!r} s")
-        self._t = np.concatenate([self._t, tail._t])
-        self._pose = _joined_angles(self._pose, tail._pose)
-        self._twist = np.concatenate([self._twist, tail._twist])
-        self._wheel_speeds = np.concatenate([self._wheel_speeds, tail._wheel_speeds])
-        self._wheel_forces = np.concatenate([self._wheel_forces, tail._wheel_forces])
-        self._slip = np.concatenate([self._slip, tail._slip])
-        self._powers = np.concatenate([self._powers, tail._powers])
-        self._odometry = _joined_angles(self._odometry, tail._odometry)
-        self._contacts = np.concatenate([self._contacts, tail._contacts])
-        self._obstacles = _joined_angles(self._obstacles, tail._obstacles)
+        spare = self._spare
+        for name in ("_pose", "_odometry", "_obstacles"):
+            setattr(tail, name, _turned_to_follow(getattr(self, name), getattr(tail, name)))
+        names = ["_t", "_pose", "_twist", "_wheel_speeds", "_wheel_forces", "_slip", "_powers", "_odometry",
+                 "_contacts", "_obstacles"]
         if self._in_view is not None and tail._in_view is not None:
-            self._in_view = np.concatenate([self._in_view, tail._in_view])
+            names.append("_in_view")
+        for name in names:
+            setattr(self, name, append_rows(spare, name, getattr(self, name), getattr(tail, name)))
 
     @property
     def times(self) -> np.ndarray:
