@@ -207,7 +207,11 @@ class PlayServer:
                 await self._task
             except asyncio.CancelledError:
                 pass
-        await asyncio.gather(*(client.ws.close(message=b"the server is stopping") for client in list(self.clients)))
+        # A close from here can wait on a handler that is still reading; give each a moment,
+        # then the runner's cleanup cancels what is left.
+        closing = [asyncio.ensure_future(c.ws.close(message=b"the server is stopping")) for c in list(self.clients)]
+        if closing:
+            await asyncio.wait(closing, timeout=2.0)
         if self._runner is not None:
             await self._runner.cleanup()
 
@@ -532,7 +536,7 @@ class ServerThread:
         return asyncio.run_coroutine_threadsafe(call(), self._loop).result(10)
 
     def __exit__(self, *exc) -> None:
-        asyncio.run_coroutine_threadsafe(self.server.stop(), self._loop).result(10)
+        asyncio.run_coroutine_threadsafe(self.server.stop(), self._loop).result(60)
         self._loop.call_soon_threadsafe(self._loop.stop)
         self._thread.join(10)
         self._loop.close()
