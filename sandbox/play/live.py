@@ -57,17 +57,6 @@ def live_data(source_data: Mapping[str, Any], program: Mapping[str, Any]) -> dic
     return data
 
 
-def _interim_config(source_data, program, path):  # until the loader reads [program]
-    import dataclasses
-    from sandbox.config import ProgramConfig
-    data = live_data(source_data, program)
-    del data["program"]
-    config = parse_scenario(data, str(path), default_name=path.stem)
-    spec = ProgramConfig(file=program.get("file"), bundled=program.get("bundled"), class_name=program.get("class"),
-                         params=dict(program.get("params", {})))
-    return dataclasses.replace(config, program=spec)
-
-
 class LiveRun:
     """A simulation driven tick by tick from live input, recording what it read.
 
@@ -86,7 +75,8 @@ class LiveRun:
         self.source_data = dict(source_data)
         self.scenario_path = Path(scenario_path)
         self.program = dict(program if program is not None else program_table(None, source_data, self.scenario_path))
-        self.config = _interim_config(self.source_data, self.program, self.scenario_path)
+        self.config = parse_scenario(live_data(self.source_data, self.program), str(self.scenario_path),
+                                     default_name=self.scenario_path.stem)
         self.reset()
 
     @classmethod
