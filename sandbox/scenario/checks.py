@@ -8,13 +8,14 @@ the problem), so every check runs on what did.
 
 The work budget: a run may take at most `MAX_SUBSTEPS` pymunk steps per physics step, at
 most `MAX_WORK` body-steps (physics steps x substeps x bodies, the robot's wheel model
-counted as `ROBOT_BODIES` bodies: about a microsecond and a half each, so a couple of CPU
-minutes) and at most `MAX_RECORDED` recorded numbers (control ticks x the values a row
+counted as `ROBOT_BODIES` bodies and a hundred static obstacles as one: about a microsecond
+and a half each, so a couple of CPU minutes) and at most `MAX_RECORDED` recorded numbers (control ticks x the values a row
 holds: pose, twist, wheels, tracked points, moving obstacles; 8 bytes each).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
@@ -194,7 +195,10 @@ def work_problems(cfg: ScenarioConfig) -> list[tuple[tuple[Any, ...], str, tuple
                  f"{fmt_number(motor.stall_torque)} N m the wheel model needs {substeps} substeps per physics step at "
                  f"sim.physics_hz = {fmt_number(sim.physics_hz)} (at most {MAX_SUBSTEPS}): a slower motor, a smaller wheel "
                  "or robot (robot.wheel_radius, length, width), or a higher physics_hz", CROSS)]  # fmt: skip
-    steps, bodies = cfg.end_time * sim.physics_hz, ROBOT_BODIES + len(cfg.field.obstacles)
+    movable = sum(ob.movable for ob in cfg.field.obstacles)
+    # A static obstacle only waits in pymunk's spatial hash: a hundredth of a moving body.
+    steps = cfg.end_time * sim.physics_hz
+    bodies = ROBOT_BODIES + movable + math.ceil((len(cfg.field.obstacles) - movable) / 100)
     work = steps * substeps * bodies
     out = []
     if work > MAX_WORK:

@@ -87,3 +87,21 @@ def test_the_smallest_and_heaviest_bodies_the_bounds_allow_simulate_to_finite_nu
 ])
 def test_one_number_check_states_every_bound(bounds, value, message):
     assert number_problem(value, **bounds) == message
+
+
+def test_static_obstacles_weigh_a_hundredth_of_moving_ones_in_the_work_budget():
+    from sandbox.config import FieldConfig, Obstacle, ScenarioConfig
+    from sandbox.scenario.checks import MAX_WORK, work_problems
+
+    def field(movable: bool) -> ScenarioConfig:
+        obstacles = tuple(Obstacle(x=0.1 * (i % 30), y=0.05 * (i // 30), width=0.01, height=0.01, movable=movable)
+                          for i in range(10_000))  # fmt: skip
+        return ScenarioConfig(duration=60.0, field=FieldConfig(obstacles=obstacles))
+
+    # 60 s at 240 Hz is 14400 steps: x (10 + 100) bodies = 1.6e6 static, x 10010 = 1.4e8 moving.
+    assert work_problems(field(False)) == []
+    # Moving, they are over both budgets: the physics, and 3000 ticks x 30040 recorded values.
+    (physics, message, _), (recorded, record, _) = work_problems(field(True))
+    assert physics == ("sim", "physics_hz") and "14400 physics steps x 1 substeps x 10010 bodies" in message
+    assert recorded == ("sim", "control_hz") and "3000 control ticks x 30040 values" in record
+    assert 14400 * 10010 > MAX_WORK > 14400 * 110
