@@ -176,6 +176,11 @@ def _keys(obj: Any, model: type[BaseModel], **rename: str) -> dict[str, Any]:
     return out
 
 
+def _program_document(p: c.ProgramConfig) -> dict[str, Any]:
+    doc = {"file": p.file, "bundled": p.bundled, "class": p.class_name, "params": dict(p.params), "tick_timeout": p.tick_timeout}
+    return {k: v for k, v in doc.items() if v is not None}
+
+
 def to_document(cfg: c.ScenarioConfig) -> dict[str, Any]:
     """`cfg` as a scenario document in metres and radians, so a config built in Python meets
     the very bounds and checks a file does (`sandbox.scenario.checks.check_config`)."""
@@ -199,7 +204,10 @@ def to_document(cfg: c.ScenarioConfig) -> dict[str, Any]:
         "field": {**_keys(cfg.field, m.FieldTable), "obstacles": obstacles}, "points": [_keys(p, m.Point) for p in cfg.points],
         "robot": {**_keys(r, m.Robot), "motor": _keys(r.motor, m.Motor),
                   "start": {"x": r.start.x, "y": r.start.y, "heading": r.start.theta},
-                  **({"camera": _keys(r.camera, m.Camera)} if r.camera is not None else {})},
+                  **({"camera": _keys(r.camera, m.Camera)} if r.camera is not None else {}),
+                  "imu": _keys(r.imu, m.Imu), "odometry_pods": [_keys(p, m.OdometryPod) for p in r.odometry_pods]},
+        **({"program": _program_document(cfg.program)} if cfg.program is not None else {}),
+        "gamepad": [{"at": g.at, "pad": g.pad, **dict(g.values)} for g in cfg.gamepad],
         "commands": [command(x) for x in cfg.commands],
         "render": {**_keys(cfg.render, m.Render), "layers": list(cfg.render.layers), "snapshots": list(cfg.render.snapshots)},
         "expect": [{"at": e.at, **dict(e.targets), "tolerance": {"position": e.position, "heading": e.heading},
