@@ -405,7 +405,19 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 OUTPUT_PATTERNS = ("trajectory.csv", "summary.json", "video.mp4", "video.gif", "plots.png", "snapshots/*.png")
 """What `run` writes, for clearing an output folder from before run manifests
-(`sandbox.atomic.MANIFEST`)."""
+(`sandbox.atomic.MANIFEST`), when its summary.json says it is one (`_earlier_run`)."""
+
+
+def _earlier_run(out: Path) -> Sequence[str]:
+    """OUTPUT_PATTERNS if `out` holds a run from before manifests (a summary.json of ours),
+    else nothing: someone's own video.mp4 in a folder given as --out is not ours to delete."""
+    import json
+
+    try:
+        summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return ()
+    return OUTPUT_PATTERNS if isinstance(summary, dict) and {"scenario", "final"} <= summary.keys() else ()
 
 
 def _run_into(out: Path, config: ScenarioConfig, args: argparse.Namespace):
@@ -416,7 +428,7 @@ def _run_into(out: Path, config: ScenarioConfig, args: argparse.Namespace):
 
     folder = None
     try:
-        with run_folder(out, OUTPUT_PATTERNS) as folder:
+        with run_folder(out, _earlier_run(out)) as folder:
             trajectory = _simulate_or_explain(config)
             results = evaluate_expectations(trajectory, past_end="skip")
             problems = expectation_problems(trajectory)
@@ -577,9 +589,11 @@ def _run_all(files: Sequence[Path], jobs: int, overrides: Mapping[str, Any] | No
         out = list(pool.map(check_one, paths))
     except BaseException:
         # An interrupt must not wait for the scenarios in flight (minutes, maybe): end the
-        # workers now. The pool has no public call for that; its processes are the ones.
-        workers = list(getattr(pool, "_processes", {}).values())
+        # workers now (every child process, one the pool was starting as well).
+        import multiprocessing
+
         pool.shutdown(wait=False, cancel_futures=True)
+        workers = multiprocessing.active_children()
         for worker in workers:
             worker.terminate()
         for worker in workers:

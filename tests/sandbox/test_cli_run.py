@@ -265,9 +265,13 @@ def test_render_warnings_are_one_clean_line_and_do_not_leak(tmp_path, monkeypatc
 def test_a_run_replaces_the_earlier_runs_outputs_and_nothing_else(tmp_path, monkeypatch, capsys):
     out = tmp_path / "o"
     (out / "snapshots").mkdir(parents=True)
-    # A folder from before manifests: every sandbox output name is the earlier run's.
     for name in ("video.mp4", "video.gif", "plots.png", "snapshots/final.png", "snapshots/snapshot_2s.png", "notes.txt"):
         (out / name).write_bytes(b"old")
+    # Not a sandbox run's folder (no summary.json of ours): someone's files, left alone.
+    assert main(["run", LECTURE, "--out", str(out), "--no-video", "--quiet"]) == 0
+    assert (out / "video.mp4").read_bytes() == b"old"
+    (out / ".sandbox-outputs").unlink()
+    # A run's folder from before manifests: every sandbox output name is the earlier run's.
     assert main(["run", LECTURE, "--out", str(out), "--no-video", "--quiet"]) == 0
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*")) == [
         ".sandbox-outputs", "notes.txt", "summary.json", "trajectory.csv"]

@@ -168,3 +168,15 @@ def test_a_signal_inside_a_pymunk_callback_is_not_lost():
         assert len(seen) == 1
         time.sleep(1.0)  # the retry raises well before this ends
         pytest.fail("the signal was lost")
+
+
+def test_sigterm_ends_checks_workers_too(tmp_path):
+    for name in ("a", "b"):
+        (tmp_path / f"{name}.toml").write_text("[[commands]]\nwait = 3000\n")
+    proc = _sandbox("check", "a.toml", "b.toml", "--jobs", "2", cwd=tmp_path)
+    workers = _wait_for(lambda: (lambda kids: kids if len(kids) >= 2 else [])(_children(proc.pid)), proc, "two workers")
+    time.sleep(0.1)
+    proc.send_signal(signal.SIGTERM)
+    _ended_cleanly(proc, signal.SIGTERM, tmp_path)
+    time.sleep(0.1)
+    assert [pid for pid in workers if Path(f"/proc/{pid}").exists()] == []
