@@ -269,8 +269,11 @@ def _commit(folder: RunFolder, earlier_outputs: Sequence[str]) -> None:
     # every file either run put here, and the next run clears them all.
     write_text_atomic(final / MANIFEST, "".join(f"{rel}\n" for rel in sorted(old | set(new))))
     try:
+        inside = final.resolve()
         for rel in sorted(old - set(new)):
             target = final / rel
+            if not target.parent.resolve().is_relative_to(inside):
+                continue  # a linked folder leads elsewhere: not this folder's file to delete
             if target.is_symlink() or target.is_file():
                 target.unlink()
                 _remove_empty_parents(target.parent, final)
