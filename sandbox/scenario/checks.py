@@ -147,14 +147,16 @@ def config_problems(
     start = robot.start
     start_got = (f"{{ {xy(start.x, start.y)}, heading = {fmt_number(round(u.angle_from_si(start.theta), 4))} }}")
     corners = outline(Obstacle(x=start.x, y=start.y, heading=start.theta, width=robot.length, height=robot.width))[1]
+    outside = False  # then its overlaps say nothing more (and their squares can overflow: 1e308 in)
     if "field" not in skip and "robot" not in skip:
         if max(max(abs(cx), abs(cy)) for cx, cy in corners) > half + 1e-9:
+            outside = True
             add(("robot", "start"), f"the robot's {length(robot.length)} x {length(robot.width)} footprint, turned to its "
                 f"heading, reaches outside the field (walls at ±{length(half)}) (got {start_got})", CROSS)  # fmt: skip
         for i, c in enumerate(cfg.commands if "commands" not in skip else ()):
             if isinstance(c, GotoCommand) and c.frame == "field" and max(abs(c.x), abs(c.y)) > half:
                 add(("commands", i, "goto"), f"target lies outside the field (walls at ±{length(half)}) (got {xy(c.x, c.y)})", CROSS)
-    for k, ob in enumerate(cfg.field.obstacles if "robot" not in skip else ()):
+    for k, ob in enumerate(cfg.field.obstacles if "robot" not in skip and not outside else ()):
         kind, geom = outline(ob)
         hit = geometry.polygon_circle_overlap(corners, *geom) if kind == "circle" else geometry.polygons_overlap(corners, geom)
         if hit:

@@ -354,6 +354,7 @@ REPRODUCERS = {
     "1e300 kg box": ("refused", ROBOT + DRIVE + _element(shape="box", x=14, y=0, width=4, height=4, movable=True,
                                                          mass=1e300)),
     "a box at 1e300": ("refused", ROBOT + DRIVE + _element(shape="box", x=1e300, y=1e300, width=4, height=4)),
+    "robot start at the largest float": ("refused", "[robot]\nstart = { x = 0, y = 1.7976931348623157e308 }\n" + DRIVE),
     "a polygon near 1e300": ("refused", ROBOT + DRIVE + '[[field.obstacles]]\nshape = "polygon"\n'
                              "points = [[1e300, 0], [0, 1e300], [-1e300, -1e300]]\n"),
     # item 7
