@@ -11,6 +11,7 @@ numbers and the bars.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import cv2
@@ -22,9 +23,12 @@ from sandbox.render.hud import Precision, fixed, point_lines, readout
 from sandbox.render.sampling import FrameState
 from sandbox.render.style import Sizes
 
-OPTIONAL = ("matrix", "legend", "points")
-"""Sections a small panel may leave out, most important first. The title, time, pose, twist
-and wheels are always shown."""
+OPTIONAL = ("telemetry", "matrix", "legend", "points")
+"""Sections a small panel may leave out, most important first (telemetry may also show
+fewer lines). The title, time, command, pose, twist and wheels are always shown."""
+
+MAX_TELEMETRY_LINES = 8
+"""Telemetry lines the panel keeps room for; more keys end in a '+N more' line."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -34,6 +38,22 @@ class Column:
     name: str
     left: int
     right: int
+
+
+def telemetry_text(value: object) -> str:
+    """A telemetry value as the panel writes it: numbers to 4 significant figures, booleans
+    as true/false, text as it is.
+
+    >>> telemetry_text(3.14159265), telemetry_text(12), telemetry_text(True), telemetry_text("arm up")
+    ('3.142', '12', 'true', 'arm up')
+    """
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
 
 
 def _fits(text: str, scale: float, thickness: int, width: int) -> bool:
@@ -64,7 +84,7 @@ class Hud:
     """
 
     def __init__(self, config: ScenarioConfig, panel_x: int, width: int, height: int, sizes: Sizes,
-                 layers: frozenset[str] = frozenset(), named_commands: bool = False) -> None:
+                 layers: frozenset[str] = frozenset(), named_commands: bool = False, telemetry_keys: int = 0) -> None:
         self._config = config
         self._sizes = sizes
         self.precision = Precision.for_units(config.units)
@@ -145,18 +165,23 @@ class Hud:
         # -- stack the sections: the fixed ones, then the optional ones while they fit
         title_h = draw.text_size("Ag", sizes.title_scale, th + 1)[1]
         heights = {
-            "title": title_h + step // 2 + gap, "time": step, "command": step if named_commands else 0, "pose": 2 * step + gap, "twist": 2 * step + gap,
+            "title": title_h + step // 2 + gap, "time": step, "command": step if named_commands else 0,
+            "pose": 2 * step + gap, "twist": 2 * step + gap,
+            "telemetry": (1 + min(telemetry_keys, MAX_TELEMETRY_LINES)) * step + gap if telemetry_keys else 0,
             "wheels": step + 4 * step + gap, "matrix": 4 * step + gap,
             "points": 2 * step + gap if config.points else 0,
             "legend": legend_rows * step if self._legend else 0,
         }
         room = height - 2 * margin - sum(heights[k] for k in ("title", "time", "command", "pose", "twist", "wheels"))
         chosen = set()
+        if heights["telemetry"] > room >= 2 * step + gap:  # what the program says matters: as many lines as fit
+            heights["telemetry"] = (room - gap) // step * step + gap
         for name in OPTIONAL:
             if heights[name] and heights[name] <= room:
                 chosen.add(name)
                 room -= heights[name]
-        order = ("title", "time", "command", "pose", "twist", "wheels", "matrix", "points", "legend")
+        self._telemetry_lines = max(0, (heights["telemetry"] - gap) // step - 1)
+        order = ("title", "time", "command", "pose", "twist", "wheels", "telemetry", "matrix", "points", "legend")
         self.sections = tuple(k for k in order if (k in chosen or k not in OPTIONAL) and (k != "command" or
                                                                                             heights[k]))
         y = margin
@@ -242,6 +267,8 @@ class Hud:
                 cv2.line(img, (bx, top), (bx, bottom), dim, 1)
                 cv2.line(img, (bx, top), (bx + tick * sign, top), dim, 1)
                 cv2.line(img, (bx, bottom), (bx + tick * sign, bottom), dim, 1)
+        if "telemetry" in self.sections:
+            self._text(img, "telemetry", self._x, self._baseline("telemetry", 0), dim)
         if "points" in self.sections:
             head = _first_fitting((f"points ({self._config.units.length}): f_p field frame, r_p robot frame",
                                    f"points ({self._config.units.length})"), self._scale, th, self._w)
@@ -266,7 +293,7 @@ class Hud:
     # ------------------------------------------------------------------ dynamic
     def dynamic(self, img: np.ndarray, state: FrameState, field_from_robot: np.ndarray,
                 points_field: np.ndarray, points_robot: np.ndarray, powers: np.ndarray | None = None,
-                command: str | None = None) -> None:
+                command: str | None = None, telemetry: Mapping[str, object] | None = None) -> None:
         units = self._config.units
         self._text(img, f"t = {state.t:6.2f} s", self._x, self._baseline("time", 0))
         if "command" in self.sections:
@@ -289,12 +316,30 @@ class Hud:
                 if self._power_text:
                     self._right(img, fixed(float(powers[i]), 2), self._power_value_x, base)
 
+        if "telemetry" in self.sections and telemetry:
+            self._draw_telemetry(img, telemetry)
         if "matrix" in self.sections:
             for r, row in enumerate(values.matrix):
                 for right, text in zip(self._matrix_x, row):
                     self._right(img, text, right, self._baseline("matrix", 1 + r))
         if "points" in self.sections:
             self._draw_points(img, state, points_field, points_robot)
+
+    def _draw_telemetry(self, img: np.ndarray, telemetry: Mapping[str, object]) -> None:
+        """The program's telemetry as the Driver Station shows it: one 'key: value' a line."""
+        th = self._sizes.text_thickness
+        items = list(telemetry.items())
+        lines = self._telemetry_lines
+        if len(items) > lines:
+            items = items[: max(lines - 1, 0)]
+        for k, (key, value) in enumerate(items):
+            text = f"{key}: {telemetry_text(value)}"
+            while not _fits(text, self._scale, th, self._w) and len(text) > 4:
+                text = text[:-4] + "..."
+            self._text(img, text, self._x, self._baseline("telemetry", 1 + k))
+        if len(telemetry) > lines:
+            self._text(img, f"+{len(telemetry) - len(items)} more", self._x, self._baseline("telemetry", lines),
+                       style.TEXT_DIM)
 
     def _bar(self, img: np.ndarray, span: tuple[int, int], top: int, fraction: float, colour) -> None:
         """A bar from the middle of `span`, right for positive `fraction` (clipped to +-1)."""

@@ -120,7 +120,9 @@ class Renderer:
         self._timeline = CommandTimeline(config.commands, trajectory.outcomes)
         self._commands = CommandDrawing(self._timeline, self.layout, self.sizes, config.robot.length)
         self._hud = Hud(config, self.layout.panel_x, self.layout.width, self.layout.height, self.sizes, self.layers,
-                        named_commands=bool(trajectory.outcomes))
+                        named_commands=bool(trajectory.outcomes) or trajectory.program != "commands",
+                        telemetry_keys=max((len(row) for row in trajectory.telemetry or ()), default=0))
+        self._telemetry = list(trajectory.telemetry or ())
         # The field axes' labels and arrows are in the background; each frame's labels avoid them.
         self._static_segments: list[tuple[float, float, float, float]] = []
         self._field_axes_labels: list[LabelRequest] = []
@@ -150,6 +152,7 @@ class Renderer:
         keeping the background and the trail already drawn: live play draws a growing run
         this way, at a cost per frame that does not grow with the run's length."""
         self._sampler.extend(rows)
+        self._telemetry.extend(rows.telemetry or ())
         if rows.outcomes:  # every command so far, the running one up to these rows
             self._timeline.update(rows.outcomes)
         self._trail_px = append_rows(self._spare, "trail", self._trail_px, to_fixed(self.layout.to_pixels(rows.pose[:, :2])))
@@ -244,9 +247,14 @@ class Renderer:
             self._draw_camera_axes(canvas, robot_px, placer, requests)
         self._draw_labels(canvas, placer, requests)
         if "hud" in layers:
-            running = self._timeline.running(state.t)
-            command = None if running is None else self._timeline.describe(running, self.trajectory.config.units)
-            self._hud.dynamic(out, state, field_from_robot, self._points_field, points_robot, state.powers, command)
+            if self.trajectory.program != "commands":
+                command = f"program {self.trajectory.program}"
+            else:
+                running = self._timeline.running(state.t)
+                command = None if running is None else self._timeline.describe(running, self.trajectory.config.units)
+            telemetry = self._telemetry[state.row] if state.row < len(self._telemetry) else None
+            self._hud.dynamic(out, state, field_from_robot, self._points_field, points_robot, state.powers, command,
+                              telemetry)
         return out
 
     # ------------------------------------------------------------- background

@@ -200,3 +200,30 @@ def test_the_timeline_says_which_command_runs_when():
                                (CommandOutcome(0, "goto", 0.0, 1.2, "reached"), CommandOutcome(1, "wait", 1.2, 2.2, "done")))
     assert [timeline.running(t) for t in (0.0, 1.19, 1.2, 2.2, 2.3)] == [0, 0, 1, 1, None]
     assert timeline.running(-0.1) is None
+
+
+def test_a_program_s_telemetry_is_shown_like_the_driver_station(monkeypatch):
+    from sandbox.config import ScenarioConfig
+    from sandbox.programs import OpMode
+
+    class Drive(OpMode):
+        def loop(self, robot):
+            robot.set_powers(0.5, 0.6, 0.6, 0.5)
+            robot.telemetry["tick"] = robot.tick
+            robot.telemetry["state"] = "driving" if robot.tick < 30 else "arm up"
+            robot.telemetry["ready"] = robot.tick > 20
+
+    trajectory = Simulation(ScenarioConfig(duration=1.0), program=Drive()).run()
+    drawn = []
+
+    def recording(img, text, *args):
+        drawn.append(text)
+        return PUT_TEXT(img, text, *args)
+
+    monkeypatch.setattr(cv2, "putText", recording)
+    renderer = Renderer(trajectory, width=1280)
+    assert "telemetry" in renderer._hud.sections
+    renderer.frame_at(0.8)  # tick 40 at 50 Hz
+    assert {"program Drive", "telemetry", "tick: 40", "state: arm up", "ready: true"} <= set(drawn)
+    # The powers the program set are the bars' values.
+    assert {"0.50", "0.60"} <= set(drawn)
