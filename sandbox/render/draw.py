@@ -6,6 +6,8 @@ name says otherwise; text positions are whole pixels because `cv2.putText` takes
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 
@@ -29,7 +31,7 @@ def segment(img: np.ndarray, a: np.ndarray, b: np.ndarray, color, thickness: int
 
 def arrow(img: np.ndarray, tail: np.ndarray, tip: np.ndarray, color, thickness: int, head_px: float) -> None:
     """An arrow whose head is about `head_px` pixels long whatever the arrow's length."""
-    length = float(np.hypot(*(tip - tail))) / ONE
+    length = math.hypot(float(tip[0]) - float(tail[0]), float(tip[1]) - float(tail[1])) / ONE
     if length < 0.5:
         return
     tip_length = min(0.5, head_px / length)
@@ -67,6 +69,7 @@ def label(
     scale: float,
     thickness: int = 1,
     alpha: float = 0.6,
+    measure=None,
 ) -> None:
     """Lines of text on a translucent dark chip, so they read over any background.
 
@@ -74,7 +77,7 @@ def label(
     """
     if not lines:
         return
-    sizes = [text_size(s, scale, thickness) for s, _ in lines]
+    sizes = [(measure or text_size)(s, scale, thickness) for s, _ in lines]
     line_h = max(h for _, h in sizes)
     gap = max(2, int(round(line_h * 0.45)))
     pad = max(2, int(round(line_h * 0.3)))
@@ -93,13 +96,35 @@ def label(
         y += line_h + gap
 
 
-def label_size(lines: list[str], scale: float, thickness: int = 1) -> tuple[int, int]:
-    """Width and height of the chip `label` draws for these lines."""
-    sizes = [text_size(s, scale, thickness) for s in lines]
+def label_size(lines: list[str], scale: float, thickness: int = 1, measure=None) -> tuple[int, int]:
+    """Width and height of the chip `label` draws for these lines (`measure`: a `TextSizes`
+    to use instead of measuring afresh)."""
+    sizes = [(measure or text_size)(s, scale, thickness) for s in lines]
     line_h = max(h for _, h in sizes)
     gap = max(2, int(round(line_h * 0.45)))
     pad = max(2, int(round(line_h * 0.3)))
     return max(w for w, _ in sizes) + 2 * pad, len(lines) * line_h + (len(lines) - 1) * gap + 2 * pad + 1
+
+
+class TextSizes:
+    """`text_size` remembered: a frame measures the same few dozen strings (labels, the
+    panel's numbers) again and again. One per renderer, so nothing is shared between them;
+    it forgets everything past `limit` strings, so it stays small over a long run."""
+
+    __slots__ = ("_known", "limit")
+
+    def __init__(self, limit: int = 4096) -> None:
+        self._known: dict[tuple[str, float, int], tuple[int, int]] = {}
+        self.limit = limit
+
+    def __call__(self, s: str, scale: float, thickness: int = 1) -> tuple[int, int]:
+        key = (s, scale, thickness)
+        size = self._known.get(key)
+        if size is None:
+            if len(self._known) >= self.limit:
+                self._known.clear()
+            size = self._known[key] = text_size(s, scale, thickness)
+        return size
 
 
 def text_size(s: str, scale: float, thickness: int = 1) -> tuple[int, int]:

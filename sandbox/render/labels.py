@@ -57,7 +57,9 @@ def overlap(a: Box, b: Box) -> float:
 def crosses(box: Box, seg: Segment) -> bool:
     """True if the segment passes through the box's interior (Liang-Barsky clipping)."""
     x0, y0, x1, y1 = seg
-    if max(x0, x1) <= box[0] or min(x0, x1) >= box[2] or max(y0, y1) <= box[1] or min(y0, y1) >= box[3]:
+    # The bounding boxes first, by comparisons (min/max calls cost more, hundreds a frame).
+    if (x0 <= box[0] and x1 <= box[0]) or (x0 >= box[2] and x1 >= box[2]) or \
+            (y0 <= box[1] and y1 <= box[1]) or (y0 >= box[3] and y1 >= box[3]):
         return False
     dx, dy = x1 - x0, y1 - y0
     t_in, t_out = 0.0, 1.0

@@ -25,22 +25,25 @@ HEAD_ANGLE = math.radians(45.0)
 """Half-angle of an arrowhead as cv2.arrowedLine (so `draw.arrow`) draws it."""
 
 
-def arrowhead(tail: np.ndarray, tip: np.ndarray, head_px: float) -> np.ndarray | None:
+def arrowhead(tail, tip, head_px: float) -> np.ndarray | None:
     """The triangle (3, 2) an arrowhead covers, pixels; None for an arrow too short to draw.
 
     The head is `head_px` long, or half the arrow when that is shorter (as `draw.arrow`).
+    Plain floats inside: a frame asks this for every arrow it draws.
     """
-    tail, tip = np.asarray(tail, dtype=float), np.asarray(tip, dtype=float)
-    d = tip - tail
-    length = float(np.hypot(*d))
+    tx, ty = float(tip[0]), float(tip[1])
+    dx, dy = tx - float(tail[0]), ty - float(tail[1])
+    length = math.hypot(dx, dy)
     if length < 0.5:
         return None
     head = min(head_px, 0.5 * length)
-    back = -d / length * head
-    c, s = math.cos(HEAD_ANGLE), math.sin(HEAD_ANGLE)
-    left = np.array([c * back[0] - s * back[1], s * back[0] + c * back[1]])
-    right = np.array([c * back[0] + s * back[1], -s * back[0] + c * back[1]])
-    return np.array([tip, tip + left, tip + right])
+    bx, by = -dx / length * head, -dy / length * head
+    c = s = _HEAD_COS_SIN
+    return np.array([(tx, ty), (tx + c * bx - s * by, ty + s * bx + c * by),
+                     (tx + c * bx + s * by, ty - s * bx + c * by)])
+
+
+_HEAD_COS_SIN = math.cos(HEAD_ANGLE)  # cos 45 deg = sin 45 deg
 
 
 class Marks:
@@ -81,9 +84,18 @@ class Marks:
         self._integral = None
 
     def add_arrowhead(self, tail: np.ndarray, tip: np.ndarray, head_px: float, pad: float = 0.0) -> None:
+        """An arrowhead's triangle (`arrowhead`); the grid marks its bounding box, `pad`
+        wider: a frame has a dozen or more, and one rectangle is far cheaper than a polygon."""
         triangle = arrowhead(tail, tip, head_px)
-        if triangle is not None:
-            self.add("arrowhead", triangle, pad)
+        if triangle is None:
+            return
+        xs, ys = triangle[:, 0].tolist(), triangle[:, 1].tolist()
+        lo_x, hi_x, lo_y, hi_y = min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad
+        if not all(map(math.isfinite, (lo_x, hi_x, lo_y, hi_y))):
+            return
+        self.polygons.append(("arrowhead", triangle))
+        cv2.rectangle(self._grid, (int(lo_x // CELL), int(lo_y // CELL)), (int(hi_x // CELL), int(hi_y // CELL)), 1, -1)
+        self._integral = None
 
     def covered(self, box: tuple[float, float, float, float]) -> int:
         """How many marked cells the box (x0, y0, x1, y1) px, x1 and y1 exclusive, touches."""
@@ -133,15 +145,14 @@ class Lanes:
     def place(self, tail: np.ndarray, tip: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """`tail`, `tip` (float px), moved sideways by whole `spacing`s until clear of every
         arrow already placed (left, right, twice left, ...; at most three tries), and recorded."""
-        tail, tip = np.asarray(tail, dtype=float), np.asarray(tip, dtype=float)
-        d = tip - tail
-        length = float(np.hypot(*d))
+        ax, ay, bx, by = float(tail[0]), float(tail[1]), float(tip[0]), float(tip[1])
+        length = math.hypot(bx - ax, by - ay)
         if length >= 1.0:
-            normal = np.array([-d[1], d[0]]) / length
+            nx, ny = -(by - ay) / length * self.spacing, (bx - ax) / length * self.spacing
             for k in (0, 1, -1, 2):
-                shifted = (tail + normal * k * self.spacing, tip + normal * k * self.spacing)
+                shifted = ((ax + k * nx, ay + k * ny), (bx + k * nx, by + k * ny))
                 if not self._blocked(*shifted):
-                    tail, tip = shifted
+                    (ax, ay), (bx, by) = shifted
                     break
-        self.segments.append(((float(tail[0]), float(tail[1])), (float(tip[0]), float(tip[1]))))
-        return tail, tip
+        self.segments.append(((ax, ay), (bx, by)))
+        return np.array([ax, ay]), np.array([bx, by])

@@ -56,8 +56,8 @@ def telemetry_text(value: object) -> str:
     return str(value)
 
 
-def _fits(text: str, scale: float, thickness: int, width: int) -> bool:
-    return draw.text_size(text, scale, thickness)[0] <= width
+def _fits(text: str, scale: float, thickness: int, width: int, measure=draw.text_size) -> bool:
+    return measure(text, scale, thickness)[0] <= width
 
 
 def _first_fitting(options: tuple[str, ...], scale: float, thickness: int, width: int) -> str:
@@ -97,6 +97,8 @@ class Hud:
         self._w = width - panel_x - 2 * margin
         w = self._w
         line_h = draw.text_size("Ag", hs, th)[1]
+        self._line_h = line_h
+        self._measure = draw.TextSizes()
         step = int(round(line_h * 1.6))
         gap = int(round(step * 0.45))
         self._step = step
@@ -198,15 +200,13 @@ class Hud:
     # ------------------------------------------------------------------ helpers
     def _baseline(self, section: str, row: int) -> int:
         """Baseline of text row `row` of `section` (pixels)."""
-        top = self._y[section]
-        line_h = draw.text_size("Ag", self._scale, self._sizes.text_thickness)[1]
-        return top + row * self._step + line_h
+        return self._y[section] + row * self._step + self._line_h
 
     def _text(self, img: np.ndarray, s: str, x: int, y: int, colour=style.TEXT, scale: float | None = None) -> None:
         draw.text(img, s, (x, y), self._scale if scale is None else scale, colour, self._sizes.text_thickness)
 
     def _right(self, img: np.ndarray, s: str, right: int, y: int, colour=style.TEXT) -> None:
-        self._text(img, s, right - draw.text_size(s, self._scale, self._sizes.text_thickness)[0], y, colour)
+        self._text(img, s, right - self._measure(s, self._scale, self._sizes.text_thickness)[0], y, colour)
 
     def _legend_entries(self, layers: frozenset[str]) -> list[tuple[tuple[int, int, int], str]]:
         config = self._config
@@ -298,7 +298,7 @@ class Hud:
         self._text(img, f"t = {state.t:6.2f} s", self._x, self._baseline("time", 0))
         if "command" in self.sections:
             text = command if command is not None else "no command running"
-            while not _fits(text, self._scale, self._sizes.text_thickness, self._w) and len(text) > 4:
+            while not _fits(text, self._scale, self._sizes.text_thickness, self._w, self._measure) and len(text) > 4:
                 text = text[:-4] + "..."
             self._text(img, text, self._x, self._baseline("command", 0), style.TEXT if command else style.TEXT_DIM)
         values = readout(units, state.pose, state.twist, state.wheel_speeds, field_from_robot)
@@ -334,7 +334,7 @@ class Hud:
             items = items[: max(lines - 1, 0)]
         for k, (key, value) in enumerate(items):
             text = f"{key}: {telemetry_text(value)}"
-            while not _fits(text, self._scale, th, self._w) and len(text) > 4:
+            while not _fits(text, self._scale, th, self._w, self._measure) and len(text) > 4:
                 text = text[:-4] + "..."
             self._text(img, text, self._x, self._baseline("telemetry", 1 + k))
         if len(telemetry) > lines:
@@ -366,9 +366,9 @@ class Hud:
             # The whole story on one line if it fits, else just r_p (f_p never changes and is on
             # the field's label), else two lines.
             parts = [(first + "  " + second, self._x)]
-            if not _fits(parts[0][0], scale, th, self._w):
+            if not _fits(parts[0][0], scale, th, self._w, self._measure):
                 parts = [(f"{point.name}: {second}", self._x)]
-            if not _fits(parts[0][0], scale, th, self._w):
+            if not _fits(parts[0][0], scale, th, self._w, self._measure):
                 parts = [(first, self._x), (second, self._x + indent)]
             # Keep a row for the "+N more" note unless this is the last point.
             need = len(parts) + (1 if k < len(names) - 1 else 0)

@@ -108,6 +108,7 @@ class Renderer:
         self.layout = FrameLayout.for_field(config.field, config.render.width if width is None else width)
         self._field_box = self.layout.field_box(config.field)
         self.sizes = Sizes(self.layout.height)
+        self._measure = draw.TextSizes()
         self.fps = float(config.render.fps)
         self._sampler = TrajectorySampler(trajectory)
         self._sketch = RobotSketch.from_config(config.robot, config.robot.camera)
@@ -355,7 +356,7 @@ class Renderer:
         gap = 6.0 + 2.0 * self.sizes.k  # clear of the head as the keep-out grid marks it
         for (tail, tip), label, colour in zip(tips, labels, (style.AXIS_X_TEXT, style.AXIS_Y_TEXT)):
             placer.add_segment(tail, tip)
-            size = draw.label_size([label], scale, th)
+            size = draw.label_size([label], scale, th, self._measure)
             requests.append((priority, [(label, colour)], scale, size, beside_tip(tail, tip, size, gap)))
 
     def _lane_spacing(self) -> float:
@@ -368,15 +369,15 @@ class Renderer:
         `lane` is False: its place was taken already), and mark its head for the labels to
         avoid. With `casing`, a dark rim first, so a light arrow reads over a light floor.
         Returns the (tail, tip) drawn, float pixels."""
-        a, b = np.asarray(tail, dtype=float) / ONE, np.asarray(tip, dtype=float) / ONE
+        a, b = (float(tail[0]) / ONE, float(tail[1]) / ONE), (float(tip[0]) / ONE, float(tip[1]) / ONE)
         if lane:
             a, b = self._lanes.place(a, b)
-        ends = to_fixed(np.array([a, b]))
+        ends = ((round(a[0] * ONE), round(a[1] * ONE)), (round(b[0] * ONE), round(b[1] * ONE)))
         if casing:
             draw.arrow(img, ends[0], ends[1], style.ARROW_CASING, thickness + 2, head + 1.0)
         draw.arrow(img, ends[0], ends[1], colour, thickness, head)
         self._marks.add_arrowhead(a, b, head, thickness)
-        return a, b
+        return np.asarray(a), np.asarray(b)
 
     def _draw_labels(self, img: np.ndarray, placer: LabelPlacer, requests: list[LabelRequest]) -> None:
         th = self.sizes.text_thickness
@@ -385,7 +386,7 @@ class Renderer:
             # The velocity's "v" is a help, not a must: left out where it would cover something.
             corner = placer.place(candidates, size, optional=priority == TWIST_LABEL)
             if corner is not None:
-                draw.label(img, lines, corner, scale, th)
+                draw.label(img, lines, corner, scale, th, measure=self._measure)
                 names.append(lines[0][0])
         self._label_boxes = list(zip(names, placer.placed))
 
@@ -451,7 +452,7 @@ class Renderer:
         lines = [(f"odometry ({number(ox, digits)}, {number(oy, digits)})", style.ODOMETRY_TEXT),
                  ("off the field", style.ODOMETRY_TEXT)]
         scale = sizes.label_scale
-        size = draw.label_size([t for t, _ in lines], scale, sizes.text_thickness)
+        size = draw.label_size([t for t, _ in lines], scale, sizes.text_thickness, self._measure)
         # Beside the edge arrow but clear of the robot, which may well be at that edge too.
         robot_config = self.trajectory.config.robot
         clear = self.layout.metres_to_pixels(0.5 * math.hypot(robot_config.length, robot_config.width))
@@ -539,7 +540,7 @@ class Renderer:
         # Named, so it is not read as one of the frames' axes beside it.
         placer.add_segment(tail, tip)
         scale = self.sizes.label_scale
-        size = draw.label_size(["v"], scale, self.sizes.text_thickness)
+        size = draw.label_size(["v"], scale, self.sizes.text_thickness, self._measure)
         requests.append((TWIST_LABEL, [("v", style.TWIST)], scale, size, beside_tip(tail, tip, size, 6.0 + 2.0 * self.sizes.k)))
 
     def _draw_points(self, img: np.ndarray, state: FrameState, points_robot: np.ndarray, placer: LabelPlacer,
@@ -563,7 +564,7 @@ class Renderer:
             lines = [(point.name, style.TEXT),
                      (f"f_p = ({number(fx, digits)}, {number(fy, digits)})", style.FIELD_POINT_TEXT),
                      (f"r_p = ({number(rx, digits)}, {number(ry, digits)})", style.ROBOT_VECTOR_TEXT)]
-            size = draw.label_size([s for s, _ in lines], scale, th)
+            size = draw.label_size([s for s, _ in lines], scale, th, self._measure)
             requests.append((POINTS, lines, scale, size, around_point(anchor, size, gap)))
 
     def _draw_axes(self, img: np.ndarray, px: np.ndarray, placer: LabelPlacer, requests: list[LabelRequest]) -> None:
