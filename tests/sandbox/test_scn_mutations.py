@@ -41,6 +41,7 @@ import numpy as np
 import pytest
 
 from sandbox.expect import evaluate_expectations
+from sandbox.programs.loader import ProgramLoadError
 from sandbox.scenario import ScenarioError, bundled_scenarios, load_scenario_text
 from sandbox.scenario.model import Scenario
 from sandbox.simulation import Simulation
@@ -296,13 +297,20 @@ def outcome(text: str, source: str, seconds: float = RUN_SECONDS) -> str:
             return "refused"
         try:
             sim = Simulation(config)
+        except ProgramLoadError as err:  # params the program refuses: one line naming its file, exit 2
+            assert "\n" not in str(err), str(err)
+            return "refused"
         except ValueError as err:  # `validate` builds the simulation too: refused there, exit 2
             assert str(err).startswith(f"{source}: "), str(err)
             return "refused"
         while not sim.done and sim.time < seconds:
             sim.step()
         trajectory = sim.trajectory()
-        evaluate_expectations(trajectory)
+        try:
+            evaluate_expectations(trajectory)
+        except ScenarioError as err:  # an [[expect]] past the end of a program's run: exit 2
+            house_format(err, source)
+            return "refused"
         finite_csv(trajectory.to_csv_text())
         return "ran"
 
