@@ -695,12 +695,13 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             continue
         try:
             # Building the simulation (not running it) meets the physics' own limits too.
-            simulation.Simulation(config)
+            sim = simulation.Simulation(config)
         except ValueError as err:
             problems.append(_simulation_problem(config.source, err))
             continue
+        runs = _count(len(config.commands), "command") if config.program is None else f"program {sim.program_name}"
         print(
-            f"ok  {_printable(str(path))}: {_printable(config.name)}, {_count(len(config.commands), 'command')}, up to {_fmt(config.end_time)} s, "
+            f"ok  {_printable(str(path))}: {_printable(config.name)}, {_printable(runs)}, up to {_fmt(config.end_time)} s, "
             f"{_count(len(config.expect), '[[expect]] block')} ({_count(sum(len(e.targets) for e in config.expect), 'value')})"
         )
     if problems:
