@@ -189,10 +189,10 @@ class Simulation:
                     "or a [[commands]] timeline; remove one"
                 )
             cls, path = resolve_program(spec, config.source)
-            program = instantiate(cls, spec.params, path)
+            program = instantiate(cls, spec.params, config.source)
             name = f"{cls.__name__} ({Path(path).name})"
         elif isinstance(program, type):
-            program = instantiate(program, spec.params if spec is not None else {}, program.__qualname__)
+            program = instantiate(program, spec.params if spec is not None else {}, config.source)
         if program is None:
             return self.controller
         name = name or type(program).__name__

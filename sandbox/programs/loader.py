@@ -121,7 +121,8 @@ def load_program_class(path: str | Path, class_name: str | None = None) -> type:
 
 def instantiate(cls: type, params: Mapping[str, Any], path: str | Path) -> Any:
     """``cls(**params)`` (a deep copy of them, so a program that edits its params cannot
-    change the next run's); a constructor that refuses them is ProgramLoadError."""
+    change the next run's); a constructor that refuses them is ProgramLoadError naming
+    `path`: the scenario, whose `program.params` they are."""
     try:
         with WallTimeLimit(IMPORT_TIMEOUT):
             return cls(**copy.deepcopy(dict(params)))
