@@ -339,6 +339,9 @@ class Simulation:
         self._sense(pose, angles, on_tick)
         try:
             drive.set_powers(runner.update() if on_tick else (0.0, 0.0, 0.0, 0.0))
+            if self.robot.imu.reset_requested:  # the zero is the heading the program asked at
+                self.robot.imu.reset_requested = False
+                self._imu.reset_yaw(pose[2], self._steps / self.physics_hz)
         except ProgramError as err:
             drive.set_powers((0.0, 0.0, 0.0, 0.0))
             self.error = self._pending_error = err
@@ -406,9 +409,6 @@ class Simulation:
             motor.velocity = (position - motor.position) / elapsed if elapsed > 0 else 0.0
             motor.position = position
         imu = robot.imu
-        if imu.reset_requested:
-            imu.reset_requested = False
-            self._imu.reset_yaw(pose[2], t)
         imu.heading, imu.rate = self._imu.read(pose[2], self.drivetrain.omega, t)
         if self.pods is not None:
             for pod, value in zip(robot.pods.values(), self.pods.read()):

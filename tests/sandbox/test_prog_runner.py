@@ -203,3 +203,33 @@ def test_programs_using_robot_random_are_deterministic_and_do_not_move_sensor_no
     assert np.array_equal(a.wheel_angles, c.wheel_angles)
     other = Simulation(ScenarioConfig(duration=1.0, seed=8, robot=robot), program=Jitter()).run()
     assert not np.array_equal(a.telemetry_columns()["r"], other.telemetry_columns()["r"])
+
+
+def test_mistakes_a_student_makes_are_warnings_not_silence():
+    class NoYieldFrom:
+        def run(self, robot):
+            robot.set_powers(0.3, 0.3, 0.3, 0.3)
+            robot.sleep(0.5)  # forgot `yield from`: it does not wait
+            yield
+
+    class NoYieldAtAll:
+        def run(self, robot):
+            robot.set_powers(0.3, 0.3, 0.3, 0.3)
+
+    a = Simulation(ScenarioConfig(), program=NoYieldFrom()).run()
+    assert len(a) == 2 and any("without `yield from`" in w for w in a.warnings)
+    b = Simulation(ScenarioConfig(), program=NoYieldAtAll()).run()
+    assert len(b) == 1 and any("run() has no yield" in w for w in b.warnings)
+
+
+def test_reset_yaw_zeroes_the_heading_from_the_next_tick():
+    class Reset:
+        def loop(self, robot):
+            robot.set_powers(-0.4, -0.4, 0.4, 0.4)
+            if robot.tick == 20:
+                robot.imu.reset_yaw()
+
+    traj = Simulation(ScenarioConfig(duration=1.0), program=Reset()).run()
+    turned = traj.pose[:, 2] - traj.pose[20, 2]  # the zero is the heading at tick 20
+    np.testing.assert_allclose(traj.imu[21:, 0], turned[21:], atol=1e-12)
+    np.testing.assert_allclose(traj.imu[:21, 0], traj.pose[:21, 2], atol=1e-12)
