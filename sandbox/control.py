@@ -1,4 +1,7 @@
-"""The robot's program: the command timeline, turned into four motor powers each control tick.
+"""The built-in program: the `[[commands]]` timeline, turned into four motor powers each control tick.
+
+It stands where a user's program would (`sandbox.programs`); unlike one, it is handed the
+true pose and twist, and it runs as plain floats, since the benchmark measures it.
 
 Commands (from `sandbox.config`):
 
