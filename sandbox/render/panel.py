@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from sandbox.config import WHEEL_NAMES, DriveCommand, GotoCommand, ScenarioConfig
+from sandbox.config import GRAVITY, WHEEL_NAMES, DriveCommand, GotoCommand, ScenarioConfig
 from sandbox.render import draw, style
 from sandbox.render.hud import Precision, fixed, point_lines, readout
 from sandbox.render.sampling import FrameState
@@ -217,7 +217,9 @@ class Hud:
         if "robot" in layers:
             entries.append((style.TWIST, "velocity (twist)"))
         if "forces" in layers:
-            entries.append((style.FORCE, "wheel force (ring: slip)"))
+            # The scale: an arrow at full length is the traction cap mu m g / 4.
+            cap = config.robot.friction * config.robot.mass * GRAVITY / 4.0
+            entries += [(style.FORCE, f"wheel force, full = {cap:.0f} N"), (style.SLIP, "ring: wheel slipping")]
         if "trail" in layers:
             entries.append((style.TRAIL, "path so far"))
             if any(isinstance(c, GotoCommand) or isinstance(c, DriveCommand) and c.frame == "field"
@@ -287,7 +289,11 @@ class Hud:
             mid = y - draw.text_size("x", scale, th)[1] // 2
             if colour == style.TRAIL:  # a dark line needs a light ground to show on the panel
                 cv2.rectangle(img, (x - 1, mid - 4), (x + self._swatch + 1, mid + 4), style.TILE_A, -1)
-            cv2.line(img, (x, mid), (x + self._swatch, mid), colour, max(2, sizes.line), cv2.LINE_AA)
+            if text.startswith("ring:"):  # the slip ring, drawn as one
+                radius = max(4, self._swatch // 3)
+                cv2.circle(img, (x + self._swatch // 2, mid), radius, colour, max(2, sizes.line), cv2.LINE_AA)
+            else:
+                cv2.line(img, (x, mid), (x + self._swatch, mid), colour, max(2, sizes.line), cv2.LINE_AA)
             draw.text(img, text, (x + self._swatch + max(4, int(6 * sizes.k)), y), scale, style.TEXT_DIM, th)
 
     # ------------------------------------------------------------------ dynamic

@@ -36,8 +36,9 @@ WHEEL_DRAW_SCALE = 1.5
 FORCE_MIN = 0.35
 """A wheel force arrow is at least this fraction of its full length (see `force_lengths`)."""
 
-FORCE_DEADBAND = 0.01
-"""Below this fraction of the traction cap a wheel force draws no arrow (it is zero)."""
+FORCE_DEADBAND = 0.001
+"""Below this fraction of the traction cap a wheel force draws no arrow (it is zero but for
+round-off); the small forces of steady motion (rolling drag, under 1 % of the cap) still draw."""
 
 ROLLERS_PER_WHEEL = 3
 WEDGE_STEPS = 24

@@ -32,16 +32,16 @@ def test_force_arrows_point_along_traction_and_grow_from_a_readable_minimum():
     robot = RobotConfig()
     sketch = RobotSketch.from_config(robot, None)
     cap = robot.friction * robot.mass * GRAVITY / 4  # the traction limit draws 60 % of the robot's length
-    tips = sketch.force_tips(np.array([cap, -cap, 0.5 * cap, 0.005 * cap]))
+    tips = sketch.force_tips(np.array([cap, -cap, 0.5 * cap, 0.0005 * cap]))
     arrows = tips - np.asarray(robot.wheel_positions)
     reach = 0.6 * robot.length / math.sqrt(2)
-    # Half the cap: 35 % of the full length plus half of the other 65 %, 67.5 %; 0.5 % of the
-    # cap is under the 1 % deadband and draws nothing.
+    # Half the cap: 35 % of the full length plus half of the other 65 %, 67.5 %; 0.05 % of the
+    # cap is under the 0.1 % deadband and draws nothing.
     half = 0.675 * reach
     np.testing.assert_allclose(arrows, [[reach, -reach], [-reach, -reach], [half, -half], [0, 0]], atol=1e-12)
-    # The smallest force drawn is 35 % of the full length, not a dot.
-    np.testing.assert_allclose(sketch.force_lengths(np.array([0.02 * cap, 0, 0, 0]))[0],
-                               0.6 * robot.length * (0.35 + 0.65 * 0.02), rtol=1e-12)
+    # Steady driving's rolling drag, 0.75 % of the cap, draws 35.5 % of the full length, not a dot.
+    np.testing.assert_allclose(sketch.force_lengths(np.array([0.0075 * cap, 0, 0, 0]))[0],
+                               0.6 * robot.length * (0.35 + 0.65 * 0.0075), rtol=1e-12)
 
 
 def test_movable_element_is_drawn_where_the_trajectory_puts_it():
