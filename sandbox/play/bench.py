@@ -10,6 +10,7 @@ only; on a machine shared with other work the figures move from run to run.
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 
@@ -82,7 +83,9 @@ def play_section(args) -> list[str]:
         import playwright  # noqa: F401
     except ImportError:
         return ["play: skipped, Playwright is not installed (pip install -e '.[test]')"]
-    lines = []
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    lines = [f"play: load average {load:.1f} on {os.cpu_count()} cores (the page, the server and "
+             "everything else share them)"]
     for before in (0.0, 300.0):
         r = play_benchmark(driven_before=before)
         lines += [
