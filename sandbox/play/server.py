@@ -168,6 +168,7 @@ class PlayServer:
         self._runner: web.AppRunner | None = None
         self._task: asyncio.Task | None = None
         self._saving: asyncio.Future | None = None
+        self._stopping = False
 
     # ------------------------------------------------------------------ lifecycle
     def app(self) -> web.Application:
@@ -202,11 +203,12 @@ class PlayServer:
         if self._saving is not None:
             await asyncio.wait([self._saving])
         if self._task is not None:
-            self._task.cancel()
-            try:
-                await self._task
-            except asyncio.CancelledError:
-                pass
+            self._stopping = True
+            self._poke()
+            done, _ = await asyncio.wait([self._task], timeout=2.0)
+            if not done:
+                self._task.cancel()
+                await asyncio.wait([self._task], timeout=2.0)
         # A close from here can wait on a handler that is still reading; give each a moment,
         # then the runner's cleanup cancels what is left.
         closing = [asyncio.ensure_future(c.ws.close(message=b"the server is stopping")) for c in list(self.clients)]
@@ -479,7 +481,7 @@ class PlayServer:
         # grid time: ticks every 20 ms and frames every 33 ms make 30 frames/s, where "a
         # period since the last frame" would wait for every other tick (25 frames/s).
         next_frame = -math.inf
-        while True:
+        while not self._stopping:
             now = time.monotonic()
             for _ in range(clock.due(now, run.ticks)):
                 run.step()
@@ -506,11 +508,15 @@ class PlayServer:
             frame_due = next_frame if stale and ready else None
             wake = [t for t in (clock.next_due(run.ticks), frame_due) if t is not None]
             timeout = max(0.0, min(wake) - time.monotonic()) if wake else 1.0
+            # A timer sets the same event a poke does. (Not asyncio.wait_for: on Python 3.11
+            # it can swallow a cancellation that lands as the event is set, and then the
+            # loop would never stop.)
             self._wake.clear()
+            timer = asyncio.get_running_loop().call_later(timeout, self._wake.set)
             try:
-                await asyncio.wait_for(self._wake.wait(), timeout)
-            except asyncio.TimeoutError:
-                pass
+                await self._wake.wait()
+            finally:
+                timer.cancel()
 
 
 class ServerThread:
