@@ -57,7 +57,7 @@ def bench_scenario(seconds: float = BENCH_SECONDS) -> ScenarioConfig:
 
 def _bare_loop(config: ScenarioConfig) -> float:
     """Seconds for pymunk alone: same bodies, four forces per step, same number of steps."""
-    world = build_world(config.field, config.source)
+    world = build_world(config.field)
     robot = config.robot
     body = pymunk.Body(robot.mass, pymunk.moment_for_box(robot.mass, (robot.length, robot.width)))
     shape = pymunk.Poly.create_box(body, (robot.length, robot.width))

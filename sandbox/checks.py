@@ -1,19 +1,17 @@
 """The one number check, and the one way a number is written in a message.
 
-`number_problem` says what is wrong with a value as a bounded number (the scenario
-models check every number of a file through it); `finite_number` and `positive_number`
-check numbers handed to the Python API (configs built in a notebook), raising ValueError
-naming what was wrong and what was received. They accept Python and numpy numbers and
+`number_problem` says what is wrong with a value as a bounded number: the scenario
+models check every number of a file through it, and configs built in Python are checked
+as the file they would be (`sandbox.scenario.checks.check_config`, which `Simulation`
+calls), so nothing downstream re-checks a config's numbers. `positive_number` checks a
+number that is no config field (the wheel inertia `Simulation` takes), raising ValueError
+naming what was wrong and what was received. Both accept Python and numpy numbers and
 refuse bools and text.
 
 >>> number_problem(1.5, ge=-1, le=1), number_problem(0, gt=0), number_problem("x")
 ('must be within [-1, 1]', 'must be > 0', 'must be a number')
 >>> positive_number(np.float32(2.5), "robot mass")
 2.5
->>> finite_number(float("nan"), "commands[0].forward")
-Traceback (most recent call last):
-...
-ValueError: commands[0].forward must be a finite number, got nan
 """
 
 from __future__ import annotations
@@ -67,13 +65,6 @@ def number_problem(value: Any, *, gt=None, ge=None, lt=None, le=None, integer: b
         lt is not None and not number < lt) or (le is not None and not number <= le):  # fmt: skip
         return "must be " + bounds_text(gt, ge, lt, le)
     return None
-
-
-def finite_number(value: Any, what: str) -> float:
-    """`value` as a float, or ValueError "WHAT must be a finite number, got VALUE"."""
-    if number_problem(value):
-        raise ValueError(f"{what} must be a finite number, got {value!r}")
-    return float(value)
 
 
 def positive_number(value: Any, what: str, unit: str = "") -> float:

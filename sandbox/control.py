@@ -41,7 +41,6 @@ import math
 
 from kinematics import MecanumKinematics
 from kinematics.transforms import rotate_field_to_robot, rotate_robot_to_field, wrap_angle
-from sandbox.checks import finite_number
 from sandbox.config import Command, DriveCommand, GotoCommand, PowerCommand, ScenarioConfig, WaitCommand, whole_steps
 
 K_P = 4.0
@@ -52,10 +51,6 @@ K_D = 0.3
 
 SETTLE_TIME = 0.25
 """s: a goto has settled when its speed would not carry it out of tolerance in this time."""
-
-
-def _finite(value, where: str) -> float:
-    return finite_number(value, where)
 
 
 class Controller:
@@ -77,7 +72,8 @@ class Controller:
     def __init__(self, config: ScenarioConfig, kinematics: MecanumKinematics, free_speed: float):
         self.control_hz = float(config.sim.control_hz)
         self.commands: tuple[Command, ...] = tuple(config.commands)
-        self._lengths = [self._check(c, k, config.source) for k, c in enumerate(self.commands)]
+        # The commands meet the file's bounds (`Simulation` checks the config first).
+        self._lengths = [float(c.timeout if isinstance(c, GotoCommand) else c.duration) for c in self.commands]
         r, lever = kinematics.wheel_radius, kinematics.lever_arm
         # Normalised mixing: powers = mix @ (forward, strafe, turn), the rows of H_ik scaled
         # by the free twist (r w_free, r w_free, r w_free / (l + b)) and divided by w_free.
@@ -100,35 +96,6 @@ class Controller:
         self.outcomes: list[tuple] = []
         """(index, start tick, end tick, status, target, position error m, heading error rad)
         per command that ended, in order; target and errors None for all but a goto."""
-
-    def _check(self, command: Command, k: int, source: str) -> float:
-        where = f"{source}: commands[{k}]"
-        if isinstance(command, GotoCommand):
-            for name in ("x", "y", "heading"):
-                _finite(getattr(command, name), f"{where}.{name}")
-            for name in ("timeout", "position_tolerance", "heading_tolerance"):
-                if not _finite(getattr(command, name), f"{where}.{name}") > 0:
-                    raise ValueError(f"{where}.{name} must be > 0, got {getattr(command, name)!r}")
-            if command.frame not in ("field", "robot"):
-                raise ValueError(f"{where}.frame must be 'field' or 'robot', got {command.frame!r}")
-            if command.max_speed is not None and not _finite(command.max_speed, f"{where}.max_speed") > 0:
-                raise ValueError(f"{where}.max_speed must be > 0 m/s or None, got {command.max_speed!r}")
-            return float(command.timeout)
-        if isinstance(command, PowerCommand):
-            if len(command.powers) != 4:
-                raise ValueError(f"{where}.powers must hold 4 values (lf, lb, rb, rf), got {command.powers!r}")
-            for i, p in enumerate(command.powers):
-                _finite(p, f"{where}.powers[{i}]")
-        elif isinstance(command, DriveCommand):
-            for name in ("forward", "strafe", "turn"):
-                _finite(getattr(command, name), f"{where}.{name}")
-            if command.frame not in ("robot", "field"):
-                raise ValueError(f"{where}.frame must be 'robot' or 'field', got {command.frame!r}")
-        elif not isinstance(command, WaitCommand):
-            raise ValueError(f"{where} is not a power, drive, goto or wait command: {command!r}")
-        if _finite(command.duration, f"{where}.duration") < 0:
-            raise ValueError(f"{where}.duration must be >= 0 s, got {command.duration!r}")
-        return float(command.duration)
 
     @property
     def finished(self) -> bool:

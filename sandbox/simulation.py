@@ -61,8 +61,7 @@ import numpy as np
 from kinematics import MecanumKinematics, Pose
 from kinematics.odometry import MecanumOdometry
 from kinematics.transforms import field_to_robot_many, robot_to_camera
-from sandbox.checks import positive_number
-from sandbox.config import MAX_SECONDS, PROGRAM_SECONDS, SETTLE_LIMIT, TICK_TIMEOUT, GotoCommand, ScenarioConfig, whole_steps
+from sandbox.config import PROGRAM_SECONDS, SETTLE_LIMIT, TICK_TIMEOUT, GotoCommand, ScenarioConfig, whole_steps
 from sandbox.control import Controller
 from sandbox.outcomes import from_records, is_still
 from sandbox.physics.encoders import WheelEncoders
@@ -75,10 +74,6 @@ from sandbox.physics.robot import DEFAULT_WHEEL_INERTIA, Drivetrain, physics_sub
 from sandbox.physics.world import build_world
 from sandbox.scenario.checks import check_config
 from sandbox.trajectory import Trajectory, obstacle_poses, require_last_row_finite
-
-
-def _rate(value, where: str) -> float:
-    return positive_number(value, where, "Hz")
 
 
 class Simulation:
@@ -104,28 +99,17 @@ class Simulation:
                 "for a file or a bundled name use sandbox.scenario.load_scenario(...) first"
             )
         self.config = config
-        requested_hz = _rate(config.sim.physics_hz, f"{config.source}: sim.physics_hz")
-        self.control_hz = _rate(config.sim.control_hz, f"{config.source}: sim.control_hz")
-        if self.control_hz > requested_hz:
-            raise ValueError(
-                f"{config.source}: sim.control_hz ({self.control_hz:g}) must not exceed sim.physics_hz ({requested_hz:g})"
-            )
-        if config.end_time > MAX_SECONDS:
-            raise ValueError(
-                f"{config.source}: the run would last {config.end_time:g} s; at most {MAX_SECONDS:g} s"
-            )
-        # A config built in Python meets the physical bounds and checks of a file's robot,
-        # field and rates too, so no degenerate body reaches pymunk (a loaded one has already).
+        # A config built in Python meets every bound and check a file does (a loaded one
+        # already has), so no degenerate number reaches pymunk or the controller; the hot
+        # loop checks nothing.
         check_config(config, physics_only=True)
+        requested_hz = float(config.sim.physics_hz)
+        self.control_hz = float(config.sim.control_hz)
         self.substeps = physics_substeps(config.robot, requested_hz, wheel_inertia)
         self.physics_hz = requested_hz * self.substeps
         """The rate pymunk and the wheel model step at: `sim.physics_hz`, split `substeps` times
         when the robot is fast enough (or the rate low enough) to need it."""
-        if config.duration is not None and not (
-            isinstance(config.duration, (int, float)) and math.isfinite(config.duration) and config.duration >= 0
-        ):
-            raise ValueError(f"{config.source}: duration must be a number of seconds >= 0, got {config.duration!r}")
-        self.world = build_world(config.field, config.source)
+        self.world = build_world(config.field)
         self.drivetrain = Drivetrain(config.robot, self.world.space, 1.0 / self.physics_hz, wheel_inertia)
         self.controller = Controller(config, self.drivetrain.kinematics, self.drivetrain.motor.free_speed)
         start = config.robot.start
@@ -218,7 +202,7 @@ class Simulation:
         self._pad_events = _gamepad_timeline(config, self.control_hz)
         self._pad_next = [0, 0]
         timeout = spec.tick_timeout if spec is not None else TICK_TIMEOUT
-        self._runner = ProgramRunner(program, self.robot, name, _rate(timeout, f"{config.source}: program.tick_timeout"))
+        self._runner = ProgramRunner(program, self.robot, name, float(timeout))
         return program
 
     @property

@@ -36,10 +36,6 @@ class WheelEncoders:
     __slots__ = ("_step", "_noise", "_rng")
 
     def __init__(self, counts_per_rev: float, noise: float, rng: np.random.Generator):
-        if not (math.isfinite(counts_per_rev) and counts_per_rev >= 0):
-            raise ValueError(f"encoder counts_per_rev must be >= 0, got {counts_per_rev!r}")
-        if not (math.isfinite(noise) and noise >= 0):
-            raise ValueError(f"encoder noise must be >= 0 rad, got {noise!r}")
         self._step = 2.0 * math.pi / counts_per_rev if counts_per_rev > 0 else 0.0
         self._noise = float(noise)
         self._rng = rng

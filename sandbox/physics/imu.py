@@ -22,7 +22,6 @@ import math
 import numpy as np
 
 from kinematics.transforms import wrap_angle
-from sandbox.checks import finite_number
 from sandbox.config import ImuConfig
 
 
@@ -42,10 +41,7 @@ class Imu:
     __slots__ = ("_zero", "_noise", "_drift", "_rng")
 
     def __init__(self, config: ImuConfig, start_heading: float, rng: np.random.Generator):
-        self._noise = finite_number(config.noise, "robot.imu.noise")
-        self._drift = finite_number(config.drift, "robot.imu.drift")
-        if self._noise < 0:
-            raise ValueError(f"robot.imu.noise must be >= 0 rad, got {config.noise!r}")
+        self._noise, self._drift = float(config.noise), float(config.drift)  # checked with the config
         self._zero = float(start_heading)
         self._rng = rng
 

@@ -33,7 +33,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sandbox.checks import finite_number, positive_number
 from sandbox.config import OdometryPod
 
 
@@ -52,13 +51,7 @@ class TrackingPods:
 
     def __init__(self, pods: Sequence[OdometryPod], rng: np.random.Generator):
         self.pods = tuple(pods)
-        for k, pod in enumerate(self.pods):
-            where = f"robot.odometry_pods[{k}]"
-            for name in ("x", "y", "heading"):
-                finite_number(getattr(pod, name), f"{where}.{name}")
-            positive_number(pod.wheel_radius, f"{where}.wheel_radius", "m")
-            if not (finite_number(pod.cpr, f"{where}.cpr") >= 0 and finite_number(pod.noise, f"{where}.noise") >= 0):
-                raise ValueError(f"{where}: cpr and noise must be >= 0, got {pod.cpr!r} and {pod.noise!r}")
+        # The pods meet the file's bounds (`Simulation` checks the config first).
         self.distances = [0.0] * len(self.pods)
         """Metres each pod's wheel has rolled, signed along its heading: the truth."""
         self._dirs = tuple((math.cos(p.heading), math.sin(p.heading)) for p in self.pods)

@@ -77,10 +77,6 @@ _PGS_ITERATIONS = 30
 _ACTIVE_SET_PASSES = 8
 
 
-def _positive(value: float, what: str) -> float:
-    return positive_number(value, f"robot {what}")
-
-
 def physics_substeps(robot: RobotConfig, physics_hz: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA) -> int:
     """How many pymunk steps each of the scenario's physics steps needs, at least 1.
 
@@ -123,18 +119,13 @@ class Drivetrain:
     )
 
     def __init__(self, robot: RobotConfig, space: pymunk.Space, dt: float, wheel_inertia: float = DEFAULT_WHEEL_INERTIA):
-        mass = _positive(robot.mass, "mass")
-        length = _positive(robot.length, "length")
-        width = _positive(robot.width, "width")
-        r = _positive(robot.wheel_radius, "wheel_radius")
-        mu = _positive(robot.friction, "friction")
-        self.inertia = _positive(wheel_inertia, "wheel_inertia")
-        self.dt = _positive(dt, "physics time step")
-        if robot.zero_power not in ("brake", "float"):
-            raise ValueError(f"robot zero_power must be 'brake' or 'float', got {robot.zero_power!r}")
-        self.kinematics = MecanumKinematics(
-            r, _positive(robot.half_track, "half_track"), _positive(robot.half_wheelbase, "half_wheelbase")
-        )
+        # The robot meets the file's bounds (`Simulation` checks the config first); the
+        # wheel inertia is this model's own number, so it is checked here, once.
+        mass, length, width, r = float(robot.mass), float(robot.length), float(robot.width), float(robot.wheel_radius)
+        mu = float(robot.friction)
+        self.inertia = positive_number(wheel_inertia, "wheel_inertia", "kg m^2")
+        self.dt = float(dt)
+        self.kinematics = MecanumKinematics(r, float(robot.half_track), float(robot.half_wheelbase))
         self.motor = DCMotor(robot.motor)
         if self.motor.damping * self.dt / self.inertia > 1.0:
             raise ValueError(
@@ -188,7 +179,7 @@ class Drivetrain:
         # Power p puts p * V_battery across the motor; the torque-speed line is quoted at
         # the motor's rated voltage, so the drive term scales by V_battery / V_rated.
         battery = robot.motor.voltage if robot.battery_voltage is None else robot.battery_voltage
-        self._volts = _positive(battery, "battery_voltage") / _positive(robot.motor.voltage, "motor voltage")
+        self._volts = float(battery) / float(robot.motor.voltage)
         self._drive = [0.0, 0.0, 0.0, 0.0]
         self.wheel_speeds = [0.0, 0.0, 0.0, 0.0]
         self.wheel_angles = (0.0, 0.0, 0.0, 0.0)

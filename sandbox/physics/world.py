@@ -78,15 +78,6 @@ def _add_walls(space: pymunk.Space, field: FieldConfig) -> list[pymunk.Shape]:
     return walls
 
 
-def _local_vertices(obstacle: Obstacle, where: str) -> list[tuple[float, float]]:
-    if obstacle.shape == "box":
-        if not (obstacle.width > 0 and obstacle.height > 0):
-            raise ValueError(f"{where}: a box needs width > 0 and height > 0, got {obstacle.width!r} x {obstacle.height!r}")
-    elif len(obstacle.points) < 3:
-        raise ValueError(f"{where}: a polygon needs at least 3 points, got {len(obstacle.points)}")
-    return list(obstacle.local_vertices())
-
-
 @dataclass(slots=True)
 class ObstacleBody:
     """One obstacle in the space: its body (the static body for fixed ones) and shape."""
@@ -104,32 +95,26 @@ class ObstacleBody:
         return (o.x, o.y, o.heading)
 
 
-def _add_obstacle(space: pymunk.Space, obstacle: Obstacle, where: str) -> ObstacleBody:
-    if obstacle.shape not in ("box", "circle", "polygon"):
-        raise ValueError(f"{where}: shape must be 'box', 'circle' or 'polygon', got {obstacle.shape!r}")
-    if obstacle.shape == "circle" and not obstacle.radius > 0:
-        raise ValueError(f"{where}: a circle needs radius > 0, got {obstacle.radius!r}")
+def _add_obstacle(space: pymunk.Space, obstacle: Obstacle) -> ObstacleBody:
     if not obstacle.movable:
         body = space.static_body
         if obstacle.shape == "circle":
             shape: pymunk.Shape = pymunk.Circle(body, obstacle.radius, (obstacle.x, obstacle.y))
         else:
             field_from_obstacle = Transform.from_pose(obstacle.x, obstacle.y, obstacle.heading)
-            verts = [tuple(v) for v in (field_from_obstacle @ np.array(_local_vertices(obstacle, where))).tolist()]
+            verts = [tuple(v) for v in (field_from_obstacle @ np.array(obstacle.local_vertices())).tolist()]
             shape = pymunk.Poly(body, verts)
         shape.friction = OBSTACLE_FRICTION
         shape.elasticity = 0.0
         space.add(shape)
         return ObstacleBody(obstacle, body, shape)
 
-    if not obstacle.mass > 0:
-        raise ValueError(f"{where}: a movable obstacle needs mass > 0, got {obstacle.mass!r}")
     if obstacle.shape == "circle":
         moment = pymunk.moment_for_circle(obstacle.mass, 0.0, obstacle.radius)
         body = pymunk.Body(obstacle.mass, moment)
         shape = pymunk.Circle(body, obstacle.radius)
     else:
-        verts = _local_vertices(obstacle, where)
+        verts = obstacle.local_vertices()
         moment = pymunk.moment_for_poly(obstacle.mass, verts)
         body = pymunk.Body(obstacle.mass, moment)
         shape = pymunk.Poly(body, verts)
@@ -171,16 +156,11 @@ class World:
     moving: list[ObstacleBody]
 
 
-def build_world(field: FieldConfig, source: str = "<memory>") -> World:
-    """Make the space, the perimeter walls (when `field.walls`) and every obstacle."""
-    if not field.size > 0:
-        raise ValueError(f"{source}: field.size must be > 0 m, got {field.size!r}")
-    if field.walls and not field.wall_thickness > 0:
-        raise ValueError(f"{source}: field.wall_thickness must be > 0 m, got {field.wall_thickness!r}")
+def build_world(field: FieldConfig) -> World:
+    """Make the space, the perimeter walls (when `field.walls`) and every obstacle; `field`
+    meets the file's bounds (`Simulation` checks the config first)."""
     space = make_space()
     walls = _add_walls(space, field) if field.walls else []
     obstacles = [
-        _add_obstacle(space, ob, f"{source}: field.obstacles[{k}]" + (f" ({ob.name})" if ob.name else ""))
-        for k, ob in enumerate(field.obstacles)
-    ]
+_add_obstacle(space, ob) for ob in field.obstacles]
     return World(space, field, walls, obstacles, [ob for ob in obstacles if ob.obstacle.movable])

@@ -23,11 +23,11 @@ import numpy as np
 
 from kinematics import Transform
 from sandbox import geometry
-from sandbox.checks import fmt_number
+from sandbox.checks import fmt_number, number_problem
 from sandbox.config import MAX_SECONDS, GotoCommand, Obstacle, ScenarioConfig, WaitCommand, whole_steps
 from sandbox.scenario.model import expectation_keys
 from sandbox.scenario import problems
-from sandbox.scenario.problems import LAST, path_text, show
+from sandbox.scenario.problems import LAST, ScenarioError, path_text, show
 
 CROSS = (problems.CROSS,)
 
@@ -274,13 +274,26 @@ def expect_at_problem(when: Any, end: float) -> str | None:
 def check_config(cfg: ScenarioConfig, physics_only: bool = False) -> None:
     """Raise `ScenarioError` (a ValueError) listing everything wrong with a config built in
     Python: it is checked as the file it would be, in metres and radians, so one set of
-    bounds and checks holds for files and notebooks alike. `physics_only` checks the robot,
-    the field, the rates and the run's work, what the physics needs (the `Simulation` does
-    that much; the Python API clips powers and lets a goto aim past a wall)."""
+    bounds and checks holds for files and notebooks alike, and nothing downstream re-checks.
+
+    `physics_only` checks what a run needs (the `Simulation` does that much): the robot, the
+    field, the rates, the commands, the gamepad timeline, the duration and the run's work;
+    not the expectations, points, snapshots or `[program]` (a program may be handed in). Two
+    things the Python API allows stay allowed: powers beyond [-1, 1] (they are clipped, as
+    `Drivetrain.set_powers` does) and a goto aimed past a wall."""
     from sandbox.scenario.convert import parse_scenario, to_document
 
     doc = to_document(cfg)
     if physics_only:
-        doc = {k: doc[k] for k in ("units", "sim", "field", "robot")}
-        doc["duration"] = min(cfg.end_time, MAX_SECONDS) or 1.0  # the run's length, for the work budget
-    parse_scenario(doc, cfg.source, default_name=cfg.name)
+        doc = {k: doc[k] for k in ("units", "sim", "field", "robot", "commands", "gamepad", "duration") if k in doc}
+        for command in doc["commands"]:
+            if isinstance(command.get("power"), list):
+                command["power"] = [max(-1.0, min(1.0, p)) if not number_problem(p) else p for p in command["power"]]
+        if not cfg.commands and cfg.duration is None:
+            doc["duration"] = min(cfg.end_time, MAX_SECONDS) or 1.0  # a program's run, for the work budget
+    try:
+        parse_scenario(doc, cfg.source, default_name=cfg.name)
+    except ScenarioError as err:
+        kept = [p for p in err.problems if not (physics_only and p.message.startswith("target lies outside the field"))]
+        if kept:
+            raise ScenarioError(kept) from None

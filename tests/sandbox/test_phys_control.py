@@ -131,9 +131,9 @@ def test_bad_settings_are_value_errors(change, match):
 
 
 def test_bad_commands_are_value_errors_naming_the_command():
-    with pytest.raises(ValueError, match=r"commands\[1\]\.powers"):
+    with pytest.raises(ValueError, match=r"<memory>: commands\[1\]\.power: must be an array of 4 powers"):
         Simulation(config(WaitCommand(0.1), PowerCommand(powers=(1.0, 1.0, 1.0), duration=1.0)))
-    with pytest.raises(ValueError, match=r"commands\[0\]\.timeout"):
+    with pytest.raises(ValueError, match=r"<memory>: commands\[0\]\.timeout: must be > 0"):
         Simulation(config(GotoCommand(x=0.0, y=0.0, heading=0.0, timeout=0.0)))
 
 
@@ -162,5 +162,5 @@ def test_commands_switch_at_the_tick_nearest_their_nominal_end_without_piling_up
 
 
 def test_a_run_longer_than_an_hour_is_refused_before_it_starts():
-    with pytest.raises(ValueError, match=r"<memory>: the run would last 1e\+308 s; at most 3600 s"):
+    with pytest.raises(ValueError, match=r"<memory>: commands\[0\]\.wait: must be at most 3600 s \(got 1e\+308\)"):
         Simulation(ScenarioConfig(commands=(WaitCommand(1e308),)))

@@ -61,11 +61,14 @@ def test_reading_zero_angles_draws_four_numbers_a_reading():
     np.testing.assert_array_equal(readings.ravel(), np.random.default_rng(11).normal(0.0, 0.01, 12))
 
 
-@pytest.mark.parametrize("cpr, noise, message", [(-1.0, 0.0, "counts_per_rev must be >= 0, got -1.0"),
-                                                 (0.0, math.nan, "noise must be >= 0 rad, got nan")])
+@pytest.mark.parametrize("cpr, noise, message", [(-1.0, 0.0, "<memory>: robot.encoder_cpr: must be >= 0 (got -1.0)"),
+                                                 (0.0, math.nan, "<memory>: robot.encoder_noise: must be a finite number (got nan)")])
 def test_bad_encoder_settings_are_named(cpr, noise, message):
-    with pytest.raises(ValueError, match=message):
-        WheelEncoders(cpr, noise, np.random.default_rng(0))
+    # The config's one check (sandbox.scenario.checks.check_config) refuses them before the encoders exist.
+    robot = RobotConfig(encoder_cpr=cpr, encoder_noise=noise)
+    with pytest.raises(ValueError) as caught:
+        Simulation(ScenarioConfig(robot=robot, commands=(DriveCommand(duration=0.1),)))
+    assert str(caught.value) == message
 
 
 def test_scenario_keys_in_file_units():

@@ -4,6 +4,7 @@ be (metres, radians) and the models check that; reading the document back gives 
 from __future__ import annotations
 
 import copy
+import math
 import dataclasses
 import random
 import tomllib
@@ -11,7 +12,7 @@ import tomllib
 import pytest
 
 from kinematics import Pose
-from sandbox.config import FieldConfig, MotorConfig, Obstacle, RobotConfig, ScenarioConfig, WaitCommand
+from sandbox.config import FieldConfig, GotoCommand, MotorConfig, Obstacle, RobotConfig, ScenarioConfig, SimConfig, WaitCommand
 from sandbox.scenario import ScenarioError, bundled_scenarios, load_scenario, parse_scenario
 from sandbox.scenario.checks import check_config
 from sandbox.scenario.convert import to_document
@@ -62,6 +63,10 @@ def test_seeded_variations_read_back_from_their_documents():
     (ScenarioConfig(robot=RobotConfig(start=Pose(9.0, 0.0, 0.0)), commands=(WaitCommand(1.0),)),
      "<memory>: robot.start: the robot's 0.4572 m x 0.4572 m footprint, turned to its heading, reaches outside the field "
      "(walls at ±1.829 m) (got { x = 9, y = 0, heading = 0 })"),
+    (ScenarioConfig(commands=(GotoCommand(x=math.nan, y=0.0, heading=0.0),)),
+     "<memory>: commands[0].goto.x: must be a finite number (got nan)"),
+    (ScenarioConfig(sim=SimConfig(physics_hz=100.0, control_hz=200.0), commands=(WaitCommand(1.0),)),
+     "<memory>: sim.control_hz: must not exceed sim.physics_hz = 100 (got 200)"),
 ])
 def test_a_simulation_refuses_a_degenerate_python_config_with_the_key(config, message):
     with pytest.raises(ScenarioError) as caught:
