@@ -120,6 +120,11 @@ def config_problems(
             add(("points", k, "name"), f"already used by {points_seen[p.name]} (got {show(p.name)})")
             skip |= {"points"}
         points_seen.setdefault(p.name, f"points[{k}]")
+    pods_seen: dict[str, str] = {}  # robot.pods[name] holds one pod a name
+    for k, pod in enumerate(robot.odometry_pods if "robot" not in skip else ()):
+        if pod.name in pods_seen:
+            add(("robot", "odometry_pods", k, "name"), f"already used by {pods_seen[pod.name]} (got {show(pod.name)})")
+        pods_seen.setdefault(pod.name, f"robot.odometry_pods[{k}]")
 
     timeline = cfg.timeline_end
     if "commands" not in skip and cfg.duration is None and "duration" not in skip and timeline > MAX_SECONDS:

@@ -372,6 +372,9 @@ REPRODUCERS = {
     "a command shorter than a tick": ("refused", ROBOT + "[[commands]]\npower = [0.5, 0.5, 0.5, 0.5]\nduration = 0.001\n"),
     "a 300-character name": ("either", f'name = "{"n" * 300}"\n' + ROBOT + DRIVE),
     "control characters in the name": ("either", 'name = "a\\u001b[31mb"\n' + ROBOT + DRIVE),
+    # found by this fuzz
+    "two odometry pods of one name": ("refused", ROBOT + DRIVE + '[[robot.odometry_pods]]\nname = "forward"\ny = 7\n'
+                                      '[[robot.odometry_pods]]\nname = "forward"\ny = 7\n'),
 }
 
 
