@@ -39,6 +39,9 @@ TRAIL_CHUNK = 32
 MIN_TILE_PX = 4.0
 """Below this size (pixels) tiles are not drawn: the floor is one plain square."""
 
+NEAR_SPOTS = 15
+"""The spots `labels.beside_tip` offers close to the tip, before the far ones and its ring."""
+
 MAX_LABELLED_POINTS = 8
 """Tracked points drawn with their vectors and a label; any beyond get only a dot (in the
 background, as they never move), so a frame's cost stays bounded however many points a
@@ -383,8 +386,11 @@ class Renderer:
         th = self.sizes.text_thickness
         names = []
         for priority, lines, scale, size, candidates in sorted(requests, key=lambda r: r[0]):
-            # The velocity's "v" is a help, not a must: left out where it would cover something.
-            corner = placer.place(candidates, size, optional=priority == TWIST_LABEL)
+            # The velocity's "v" is a help, not a must: it stays near its tip (not in the far
+            # ring of spots, where it would seem to name another arrow) and is left out where
+            # it would cover something.
+            optional = priority == TWIST_LABEL
+            corner = placer.place(candidates[:NEAR_SPOTS] if optional else candidates, size, optional=optional)
             if corner is not None:
                 draw.label(img, lines, corner, scale, th, measure=self._measure)
                 names.append(lines[0][0])
