@@ -22,10 +22,10 @@ from sandbox.simulation import Simulation
 TELEOP = "teleop"
 """The bundled program live play runs when neither the scenario nor `--program` names one."""
 
-REPLACED_KEYS = ("commands", "gamepad", "expect", "program", "duration")
+REPLACED_KEYS = ("commands", "gamepad", "expect", "program", "duration", "settle")
 """Scenario keys live play sets itself: the program and the input are live, the run lasts
-until the person at the keys stops (a save records how long it was), and expectations
-belong to the saved drive."""
+until the person at the keys stops (a save records how long it was, and its replay must
+end there too, so it does not settle on), and expectations belong to the saved drive."""
 
 
 def program_table(option: str | None, source_data: Mapping[str, Any], scenario_path: Path) -> dict[str, Any]:

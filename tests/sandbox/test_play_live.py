@@ -144,3 +144,18 @@ def test_a_saved_drive_replays_bit_for_bit_and_checks_as_a_regression_test(tmp_p
     for name in ("t", "pose", "twist", "powers", "wheel_angles", "odometry"):
         np.testing.assert_array_equal(getattr(again, name), getattr(live, name), err_msg=name)
     assert main(["check", str(scenario)]) == 0
+
+
+def test_a_drive_of_a_scenario_that_settles_saves_one_that_ends_where_the_drive_did(tmp_path):
+    from sandbox.play.save import Drive, save_live_run
+    from sandbox.simulation import Simulation
+    import numpy as np
+
+    path = tmp_path / "settling.toml"
+    path.write_text('settle = true\n[robot]\nstart = { x = 0, y = 0, heading = 0 }\n[[commands]]\nwait = 1\n')
+    run = LiveRun.open(path)
+    run.set_input(1, GamepadState(left_stick_y=-1.0))
+    for _ in range(40):  # still moving at full speed when saved
+        run.step()
+    replay = Simulation(load_scenario(save_live_run(Drive.of(run), run.source_data, tmp_path) / "settling-live.toml")).run()
+    np.testing.assert_array_equal(replay.pose, run.sim.trajectory().pose)
