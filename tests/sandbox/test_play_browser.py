@@ -89,9 +89,14 @@ def test_frames_arrive_and_holding_w_for_a_second_drives_forward_in_the_robot_fr
         hold_for(thread, 0.3)
 
     forward, left, turned = robot_frame_motion(thread, hold_w)
-    # A second at full stick: it accelerates to about 60 in/s within a few tenths of a
-    # second, and coasts a little after.
-    assert 35 < forward < 75
+    # How long the program read W held, from the recording (a loaded machine delivers the
+    # key-up later): at least the second asked for.
+    ticks = [c.tick for c in thread.call(lambda: thread.server.run.recorder.changes)]
+    held = (ticks[-1] - ticks[-2]) / 50.0
+    assert held >= 1.0
+    # Full stick: it accelerates to the free speed (about 60 in/s) within a few tenths of a
+    # second and brakes to a stop in a few inches after.
+    assert 35 < forward < 62 * held + 8
     assert abs(left) < 0.5 and abs(turned) < 0.5
     assert page.locator("#telemetry").inner_text().count("robot-centric") == 1
     page.close()
