@@ -148,8 +148,9 @@ def test_pause_stops_simulated_time_and_start_resumes_it(browser, live):
     assert thread.call(lambda: thread.server.run.ticks) == ticks + 1
     assert page.evaluate("window.sandboxPlay.header.tick") == ticks + 1
     page.keyboard.press(" ")
-    time.sleep(0.5)
-    assert thread.call(lambda: thread.server.run.time) > paused_at + 0.3
+    page.wait_for_function("window.sandboxPlay.header.running")
+    hold_for(thread, 0.3)  # simulated time moves again
+    assert thread.call(lambda: thread.server.run.time) >= paused_at + 0.3
     page.close()
 
 
