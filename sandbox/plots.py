@@ -50,7 +50,7 @@ def read_columns(csv_path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
         if name not in header:
             raise PlotError(f"{path}: no '{name}' column; is this a sandbox trajectory.csv?")
     try:
-        data = np.array(rows[1:], dtype=float)
+        data = np.array([[cell or "nan" for cell in row] for row in rows[1:]], dtype=float)  # "": no value
     except ValueError:
         raise PlotError(f"{path}: every cell must be a number") from None
     if data.ndim != 2 or data.shape[1] != len(header):

@@ -54,6 +54,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 import os
 from collections import Counter
 from collections.abc import Iterator, Mapping, Sequence
@@ -415,7 +416,9 @@ class Trajectory:
             return ["1" if v else "0" for v in values.tolist()]
         if np.issubdtype(values.dtype, np.integer):
             return [str(v) for v in values.tolist()]
-        return [repr(float(v)) for v in values.tolist()]
+        # Only a telemetry column can hold NaN (a row where its key held no number; every
+        # other column is finite, see Trajectory): an empty cell, CSV's "no value", not nan.
+        return [repr(v) if math.isfinite(v) else "" for v in map(float, values.tolist())]
 
     def _csv_lines(self) -> Iterator[str]:
         cols = self.columns()

@@ -79,3 +79,18 @@ def test_check_reports_the_divergence_in_its_row_and_exits_1(monkeypatch, capsys
     out = capsys.readouterr().out
     assert f"lecture-combined  {path}: the physics diverged at t = {T_TICK_2:.6g} s: the robot's pose" in out
     assert out.splitlines()[-1] == "1 scenario, 0 expectations: 0 passed, 0 failed, 1 scenario crashed"
+
+
+def test_telemetry_without_a_value_is_an_empty_cell_not_nan(tmp_path):
+    from sandbox.plots import read_columns
+
+    good = Simulation(load_scenario("lecture-combined")).run()
+    telemetry = tuple({"error": 1.5} if k == 2 else {"note": "text"} for k in range(len(good)))
+    trajectory = dataclasses.replace(good, telemetry=telemetry)
+    trajectory.write_csv(tmp_path / "trajectory.csv")
+    text = (tmp_path / "trajectory.csv").read_text()
+    assert "nan" not in text
+    rows = text.splitlines()
+    assert rows[0].endswith(",telemetry_error") and rows[3].endswith(",1.5") and rows[4].endswith(",")
+    column = read_columns(tmp_path / "trajectory.csv")["telemetry_error"]
+    assert column[2] == 1.5 and np.isnan(column[[0, 1, 3]]).all()
