@@ -1,4 +1,4 @@
-"""The one number check, and the one way a number is written in a message.
+"""The one number check (a number is written for a person by `sandbox.numbers`).
 
 `number_problem` says what is wrong with a value as a bounded number: the scenario
 models check every number of a file through it, and configs built in Python are checked
@@ -21,26 +21,17 @@ from typing import Any
 
 import numpy as np
 
+from sandbox.numbers import significant
+
 
 def _is_number(value: Any) -> bool:
     return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
 
 
-def fmt_number(x: float) -> str:
-    """A number for a message: integers without a point, others to 4 significant places.
-
-    >>> fmt_number(72.0), fmt_number(0.004166), fmt_number(1e-300)
-    ('72', '0.004166', '1e-300')
-    """
-    if math.isfinite(x) and float(x).is_integer():
-        return str(int(x))
-    return f"{x:.4g}"
-
-
 def bounds_text(gt=None, ge=None, lt=None, le=None) -> str:
     """"within [a, b)", "> a", "<= b", ...: the bounds as a message states them."""
-    low = f"({fmt_number(gt)}" if gt is not None else f"[{fmt_number(ge)}" if ge is not None else None
-    high = f"{fmt_number(lt)})" if lt is not None else f"{fmt_number(le)}]" if le is not None else None
+    low = f"({significant(gt)}" if gt is not None else f"[{significant(ge)}" if ge is not None else None
+    high = f"{significant(lt)})" if lt is not None else f"{significant(le)}]" if le is not None else None
     if low and high:
         return f"within {low}, {high}"
     if low:

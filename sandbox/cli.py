@@ -37,6 +37,7 @@ from typing import Any
 from sandbox import __version__
 from sandbox.config import LAYERS, ScenarioConfig
 from sandbox.interrupt import describe, exit_code, handled_signals
+from sandbox.numbers import decimals
 from sandbox.trajectory import NonFiniteState
 from sandbox.scenario import (
     DEFAULT_SCENARIO,
@@ -307,23 +308,19 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}" + ("" if n == 1 else "s")
 
 
-def _fmt(x: float) -> str:
-    text = f"{x:.3f}".rstrip("0").rstrip(".")
-    return "0" if text in ("-0", "") else text
-
-
 def format_final(config: ScenarioConfig, final: dict[str, Any]) -> str:
     u = config.units
+    n = {k: decimals(v, 3) for k, v in final.items() if k != "still"}
     line = (
-        f"final pose at t = {_fmt(final['t'])} s: x = {_fmt(final['x'])} {u.length}, y = {_fmt(final['y'])} {u.length}, "
-        f"heading = {_fmt(final['heading'])} {u.angle}; twist: vx = {_fmt(final['vx'])} {u.length}/s, "
-        f"vy = {_fmt(final['vy'])} {u.length}/s, omega = {_fmt(final['omega'])} {u.angle}/s"
+        f"final pose at t = {n['t']} s: x = {n['x']} {u.length}, y = {n['y']} {u.length}, "
+        f"heading = {n['heading']} {u.angle}; twist: vx = {n['vx']} {u.length}/s, "
+        f"vy = {n['vy']} {u.length}/s, omega = {n['omega']} {u.angle}/s"
     )
     if final.get("still", True):
         return line
     # "end" is where the run stopped, not where the robot came to rest: say so.
     hint = " after settling" if config.settle else "; settle = true runs on until it stops"
-    return f"{line}; still moving at {_fmt(final['speed'])} {u.length}/s{hint}"
+    return f"{line}; still moving at {n['speed']} {u.length}/s{hint}"
 
 
 def _warn_outcomes(name: str, trajectory) -> None:
@@ -701,7 +698,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             continue
         runs = _count(len(config.commands), "command") if config.program is None else f"program {sim.program_name}"
         print(
-            f"ok  {_printable(str(path))}: {_printable(config.name)}, {_printable(runs)}, up to {_fmt(config.end_time)} s, "
+            f"ok  {_printable(str(path))}: {_printable(config.name)}, {_printable(runs)}, up to {decimals(config.end_time, 3)} s, "
             f"{_count(len(config.expect), '[[expect]] block')} ({_count(sum(len(e.targets) for e in config.expect), 'value')})"
         )
     if problems:

@@ -26,6 +26,7 @@ from kinematics.transforms import wrap_angle
 from sandbox.atomic import write_text_atomic
 from sandbox.config import GotoCommand, ScenarioConfig, Units
 from sandbox.outcomes import CommandOutcome, is_still, speed
+from sandbox.numbers import reading
 from sandbox.scenario import Problem, ScenarioError, quantity_kind
 from sandbox.trajectory import Trajectory
 
@@ -73,7 +74,7 @@ class ExpectationResult:
     @property
     def label(self) -> str:
         """What was checked, as "expect[0] x @ end" or "expect[1] commands[2] reached @ end"."""
-        when = "end" if self.at == "end" else f"{_num(float(self.at))} s"
+        when = "end" if self.at == "end" else f"{reading(float(self.at))} s"
         what = self.key if self.command is None else f"commands[{self.command}] {self.key}"
         return f"expect[{self.index}] {what} @ {when}"
 
@@ -166,8 +167,8 @@ def expectation_problems(trajectory: Trajectory) -> list[Problem]:
     if trajectory.error:
         why = "its program stopped with an error"
     return [
-        Problem(cfg.source, f"expect[{k}].at", f"must be within the run, which ended at {_num(end)} s when {why}; "
-                f'check at "end", or set a duration (got {_num(float(ex.at))})')  # fmt: skip
+        Problem(cfg.source, f"expect[{k}].at", f"must be within the run, which ended at {reading(end)} s when {why}; "
+                f'check at "end", or set a duration (got {reading(float(ex.at))})')  # fmt: skip
         for k, ex in enumerate(cfg.expect) if _past_end(ex.at, end, cfg.sim.physics_hz)
     ]
 
@@ -237,12 +238,12 @@ def _reached_results(trajectory: Trajectory, index: int, ex, time: float) -> lis
         command = cfg.commands[k]
         reached = o is not None and o.reached and o.end <= time + _AFTER_END
         if o is None:
-            status, error = f"never ran (the run ended at {_num(float(trajectory.t[-1]))} s)", math.nan
+            status, error = f"never ran (the run ended at {reading(float(trajectory.t[-1]))} s)", math.nan
         elif o.end > time + _AFTER_END:
-            status, error = f"still running at {_num(time)} s", math.nan
+            status, error = f"still running at {reading(time)} s", math.nan
         else:
-            status, error = f"{o.status} at {_num(o.end)} s", float(units.length_from_si(o.position_error))
-            status += f", {_num(float(units.angle_from_si(abs(o.heading_error))))} {units.angle} off in heading"
+            status, error = f"{o.status} at {reading(o.end)} s", float(units.length_from_si(o.position_error))
+            status += f", {reading(float(units.angle_from_si(abs(o.heading_error))))} {units.angle} off in heading"
         out.append(ExpectationResult(
             index=index, at=ex.at, time=o.end if o is not None and o.end <= time else time, key="reached",
             expected=float(ex.reached), measured=float(reached), error=error,
@@ -250,7 +251,7 @@ def _reached_results(trajectory: Trajectory, index: int, ex, time: float) -> lis
             passed=reached == ex.reached, command=k, status=status,
         ))  # fmt: skip
     if not chosen:
-        when = f"by {_num(time)} s" if ex.at != "end" else "in the timeline"
+        when = f"by {reading(time)} s" if ex.at != "end" else "in the timeline"
         out.append(ExpectationResult(index, ex.at, time, "reached", float(ex.reached), math.nan, math.nan, math.nan,
                                      units.length, False, None, f"no goto had ended {when}"))  # fmt: skip
     return out
@@ -300,10 +301,10 @@ def outcome_warnings(trajectory: Trajectory) -> list[str]:
                          float(units.angle_from_si(o.target[2])))  # fmt: skip
         how = "timed out" if o.status == "timed out" else "was cut short by the end of the run"
         lines.append(
-            f"commands[{o.index}]: goto (x = {_num(x)} {units.length}, y = {_num(y)} {units.length}, heading = "
-            f"{_num(heading)} {units.angle}) {how} at "
-            f"{_num(o.end)} s, {_num(float(units.length_from_si(o.position_error)))} {units.length} and "
-            f"{_num(float(units.angle_from_si(abs(o.heading_error))))} {units.angle} from its target"
+            f"commands[{o.index}]: goto (x = {reading(x)} {units.length}, y = {reading(y)} {units.length}, heading = "
+            f"{reading(heading)} {units.angle}) {how} at "
+            f"{reading(o.end)} s, {reading(float(units.length_from_si(o.position_error)))} {units.length} and "
+            f"{reading(float(units.angle_from_si(abs(o.heading_error))))} {units.angle} from its target"
         )
     return lines
 
@@ -348,17 +349,6 @@ def write_summary(path: str | os.PathLike[str], trajectory: Trajectory, results:
     return write_text_atomic(path, text)
 
 
-def _num(x: float) -> str:
-    if not math.isfinite(x):
-        return str(x)
-    if abs(x) < 5e-7:  # round-off, not a measurement: -4.37e-15 in reads as 0
-        return "0"
-    if abs(x) >= 1e5 or (0 < abs(x) < 1e-3):
-        return f"{x:.3g}"
-    text = f"{x:.3f}".rstrip("0").rstrip(".")
-    return "0" if text in ("-0", "") else text
-
-
 def format_table(rows: Iterable[tuple[str, ExpectationResult]], *, failures_only: bool = False) -> str:
     """A plain-text table: scenario, expectation, expected, measured, error, verdict.
 
@@ -374,18 +364,17 @@ def format_table(rows: Iterable[tuple[str, ExpectationResult]], *, failures_only
             continue
         if r.key == "reached":
             lines.append((scenario, r.label, "reached" if r.expected else "not reached", r.status or "-",
-                          "-" if math.isnan(r.error) else f"{_num(r.error)} left (tol {_num(r.tolerance)}) {r.unit}",
+                          "-" if math.isnan(r.error) else f"{reading(r.error)} left (tol {reading(r.tolerance)}) {r.unit}",
                           "pass" if r.passed else "FAIL"))  # fmt: skip
             continue
-        error = _num(r.error)
-        error = error if error.startswith("-") else "+" + error
+        error = reading(r.error, signed=True)
         lines.append(
             (
                 scenario,
                 r.label,
-                f"{_num(r.expected)} {r.unit}",
-                f"{_num(r.measured)} {r.unit}",
-                f"{error} (tol {_num(r.tolerance)}) {r.unit}",
+                f"{reading(r.expected)} {r.unit}",
+                f"{reading(r.measured)} {r.unit}",
+                f"{error} (tol {reading(r.tolerance)}) {r.unit}",
                 "pass" if r.passed else "FAIL",
             )
         )

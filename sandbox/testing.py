@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from sandbox.config import INCH, ScenarioConfig, Units
+from sandbox.numbers import significant
 from sandbox.scenario import load_scenario
 from sandbox.trajectory import Trajectory
 
@@ -65,10 +66,6 @@ def run_scenario(
     """
     config = load_scenario(path_or_name, overrides_from_kwargs(overrides, **kwargs) or None)
     return simulate(config, program)
-
-
-def _num(x: float) -> str:
-    return f"{x:.4g}" if abs(x) >= 1e-3 or x == 0 else f"{x:.2e}"
 
 
 def assert_pose_near(
@@ -126,8 +123,8 @@ def assert_pose_near(
             err = (err + full_turn / 2) % full_turn - full_turn / 2
         if not abs(err) <= tl:
             lines.append(
-                f"  {label}: expected {_num(want)} {unit}, got {_num(got)} {unit} "
-                f"(error {err:+.4g}, tolerance {_num(tl)} {unit})"
+                f"  {label}: expected {significant(want)} {unit}, got {significant(got)} {unit} "
+                f"(error {significant(err, signed=True)}, tolerance {significant(tl)} {unit})"
             )
     if lines:
         raise AssertionError(f"{name} is off:\n" + "\n".join(lines))

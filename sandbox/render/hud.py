@@ -16,24 +16,10 @@ import numpy as np
 
 from kinematics.transforms import wrap_angle
 from sandbox.config import WHEEL_NAMES, ScenarioConfig, Units
+from sandbox.numbers import column as fixed, decimals as number  # the renderer's modules import them from here
 from sandbox.render import draw, style
 from sandbox.render.sampling import FrameState
 from sandbox.render.style import Sizes
-
-
-def number(value: float, digits: int = 1) -> str:
-    """Compact fixed-point text: '-48', '24', '-3.2'; never '-0'."""
-    s = f"{value:.{digits}f}"
-    if "." in s:
-        s = s.rstrip("0").rstrip(".")
-    return "0" if s in ("-0", "") else s
-
-
-def fixed(value: float, digits: int, width: int = 0) -> str:
-    """Fixed-point text with `digits` decimals, right-aligned in `width` characters; a value
-    that rounds to zero reads as 0, never -0."""
-    s = f"{value:{width}.{digits}f}"
-    return s.replace("-", " " if width else "") if s.lstrip().startswith("-") and float(s) == 0.0 else s
 
 
 LENGTH_DIGITS: Mapping[str, int] = MappingProxyType({"m": 3, "cm": 1, "mm": 0, "in": 1, "ft": 2})

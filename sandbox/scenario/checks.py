@@ -23,7 +23,8 @@ import numpy as np
 
 from kinematics import Transform
 from sandbox import geometry
-from sandbox.checks import fmt_number, number_problem
+from sandbox.checks import number_problem
+from sandbox.numbers import significant
 from sandbox.config import MAX_SECONDS, GotoCommand, Obstacle, ScenarioConfig, WaitCommand, whole_steps
 from sandbox.scenario.model import expectation_keys
 from sandbox.scenario import problems
@@ -90,14 +91,14 @@ def config_problems(
         return index[kind][k] if kind in index else k
 
     def length(si: float) -> str:
-        return f"{fmt_number(round(u.length_from_si(si), 4))} {u.length}"
+        return f"{significant(round(u.length_from_si(si), 4))} {u.length}"
 
     def xy(x: float, y: float) -> str:
-        return f"x = {fmt_number(round(u.length_from_si(x), 4))}, y = {fmt_number(round(u.length_from_si(y), 4))}"
+        return f"x = {significant(round(u.length_from_si(x), 4))}, y = {significant(round(u.length_from_si(y), 4))}"
 
     sim, robot, half = cfg.sim, cfg.robot, cfg.field.size / 2
     if "sim" not in skip and sim.control_hz > sim.physics_hz:
-        add(("sim", "control_hz"), f"must not exceed sim.physics_hz = {fmt_number(sim.physics_hz)} (got {fmt_number(sim.control_hz)})")
+        add(("sim", "control_hz"), f"must not exceed sim.physics_hz = {significant(sim.physics_hz)} (got {significant(sim.control_hz)})")
     seen: dict[str, str] = {}
     for k, ob in enumerate(cfg.field.obstacles):
         loc = ("field", "obstacles", at("field.obstacles", k))
@@ -113,7 +114,7 @@ def config_problems(
     motor = robot.motor
     if "robot" not in skip and motor.free_current >= motor.stall_current:
         add(("robot", "motor", "free_current"),
-            f"must be below stall_current = {fmt_number(motor.stall_current)} A (got {fmt_number(motor.free_current)})")  # fmt: skip
+            f"must be below stall_current = {significant(motor.stall_current)} A (got {significant(motor.free_current)})")  # fmt: skip
     points_seen: dict[str, str] = {}
     for k, p in enumerate(cfg.points):
         if p.name in points_seen:
@@ -128,7 +129,7 @@ def config_problems(
 
     timeline = cfg.timeline_end
     if "commands" not in skip and cfg.duration is None and "duration" not in skip and timeline > MAX_SECONDS:
-        add(("commands",), f"the timeline lasts {fmt_number(timeline)} s; a run is at most {fmt_number(MAX_SECONDS)} s", CROSS)
+        add(("commands",), f"the timeline lasts {significant(timeline)} s; a run is at most {significant(MAX_SECONDS)} s", CROSS)
     out.extend(program_problems(cfg, skip))
     if "commands" not in skip and not cfg.commands and cfg.duration is None and "duration" not in skip and cfg.program is None \
             and "program" not in skip:
@@ -139,7 +140,7 @@ def config_problems(
     if "render.snapshots" not in skip and end_known:
         for i, when in enumerate(cfg.render.snapshots):
             if when != "end" and when > cfg.end_time + 1e-9:
-                add(("render", "snapshots", i), f"must be within the run, 0 to {fmt_number(cfg.end_time)} s (got {fmt_number(when)})", CROSS)
+                add(("render", "snapshots", i), f"must be within the run, 0 to {significant(cfg.end_time)} s (got {significant(when)})", CROSS)
 
     if not out and not skip & {"sim", "robot", "commands", "duration"}:  # the work of a run that is otherwise fine
         out.extend(work_problems(cfg))
@@ -150,7 +151,7 @@ def config_problems(
                 f"never run (got {got(seconds)})", CROSS)  # fmt: skip
 
     start = robot.start
-    start_got = (f"{{ {xy(start.x, start.y)}, heading = {fmt_number(round(u.angle_from_si(start.theta), 4))} }}")
+    start_got = (f"{{ {xy(start.x, start.y)}, heading = {significant(round(u.angle_from_si(start.theta), 4))} }}")
     corners = outline(Obstacle(x=start.x, y=start.y, heading=start.theta, width=robot.length, height=robot.width))[1]
     outside = False  # then its overlaps say nothing more (and their squares can overflow: 1e308 in)
     if "field" not in skip and "robot" not in skip:
@@ -198,9 +199,9 @@ def work_problems(cfg: ScenarioConfig) -> list[tuple[tuple[Any, ...], str, tuple
     sim, motor = cfg.sim, cfg.robot.motor
     substeps = physics_substeps(cfg.robot, sim.physics_hz)
     if substeps > MAX_SUBSTEPS:
-        return [(("robot", "motor"), f"with free_speed_rpm = {fmt_number(motor.free_speed_rpm)} and stall_torque = "
-                 f"{fmt_number(motor.stall_torque)} N m the wheel model needs {substeps} substeps per physics step at "
-                 f"sim.physics_hz = {fmt_number(sim.physics_hz)} (at most {MAX_SUBSTEPS}): a slower motor, a smaller wheel "
+        return [(("robot", "motor"), f"with free_speed_rpm = {significant(motor.free_speed_rpm)} and stall_torque = "
+                 f"{significant(motor.stall_torque)} N m the wheel model needs {substeps} substeps per physics step at "
+                 f"sim.physics_hz = {significant(sim.physics_hz)} (at most {MAX_SUBSTEPS}): a slower motor, a smaller wheel "
                  "or robot (robot.wheel_radius, length, width), or a higher physics_hz", CROSS)]  # fmt: skip
     movable = sum(ob.movable for ob in cfg.field.obstacles)
     # A static obstacle only waits in pymunk's spatial hash: a hundredth of a moving body.
@@ -209,13 +210,13 @@ def work_problems(cfg: ScenarioConfig) -> list[tuple[tuple[Any, ...], str, tuple
     work = steps * substeps * bodies
     out = []
     if work > MAX_WORK:
-        out.append((("sim", "physics_hz"), f"the run is {fmt_number(steps)} physics steps x {substeps} substeps x {bodies} "
+        out.append((("sim", "physics_hz"), f"the run is {significant(steps)} physics steps x {substeps} substeps x {bodies} "
                     f"bodies = {work:.3g} body-steps, over the budget of {MAX_WORK:.3g}: shorten it (duration, the "
                     "commands), lower physics_hz or use fewer field.obstacles", CROSS))  # fmt: skip
     values = 40 + 4 * len(cfg.points) + 3 * sum(ob.movable for ob in cfg.field.obstacles)
     rows = cfg.end_time * sim.control_hz
     if rows * values > MAX_RECORDED:
-        out.append((("sim", "control_hz"), f"the run records {fmt_number(rows)} control ticks x {values} values = "
+        out.append((("sim", "control_hz"), f"the run records {significant(rows)} control ticks x {values} values = "
                     f"{rows * values:.3g} numbers, over the budget of {MAX_RECORDED:.3g}: shorten it, lower control_hz or "
                     "track fewer points", CROSS))  # fmt: skip
     return out
@@ -272,7 +273,7 @@ def program_problems(cfg: ScenarioConfig, skip: Iterable[str] = ()) -> list[tupl
 
 def expect_at_problem(when: Any, end: float) -> str | None:
     if when != "end" and end > 0 and when > end + 1e-9:
-        return f"must be within the run, [0, {fmt_number(end)}] s (got {show(when)})"
+        return f"must be within the run, [0, {significant(end)}] s (got {show(when)})"
     return None
 
 

@@ -17,7 +17,8 @@ from typing import Annotated, Any, ClassVar, Literal
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, create_model, model_validator
 from pydantic_core import core_schema
 
-from sandbox.checks import bounds_text, fmt_number, number_problem
+from sandbox.checks import bounds_text, number_problem
+from sandbox.numbers import significant
 from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS, SETTLE_LIMIT, TICK_TIMEOUT, Units
 from sandbox.programs.gamepad import BUTTONS, FIELDS, STICKS
 from sandbox.scenario.problems import LAST, choice_message, issue, issues, show, suggest
@@ -58,12 +59,12 @@ class Num:
         # The bounds in the file's units, as the message writes them, so the message and the check agree.
         # A length or angle gets a tenth of a percent of slack, so a value at a bound in inches
         # is still inside in metres.
-        lo, hi = (None if b is None else float(fmt_number(b / self.factor(units))) for b in self.sane)
+        lo, hi = (None if b is None else float(significant(b / self.factor(units))) for b in self.sane)
         slack = 1e-3 if self.kind else 0.0
         if (lo is not None and not number >= lo - abs(lo) * slack) or (hi is not None and not number <= hi + abs(hi) * slack):
             unit = {"length": units.length, "angle": units.angle}.get(self.kind, self.unit)
-            where = f"within [{fmt_number(lo)}, {fmt_number(hi)}]" if lo is not None and hi is not None else (
-                f"at least {fmt_number(lo)}" if lo is not None else f"at most {fmt_number(hi)}")  # fmt: skip
+            where = f"within [{significant(lo)}, {significant(hi)}]" if lo is not None and hi is not None else (
+                f"at least {significant(lo)}" if lo is not None else f"at most {significant(hi)}")  # fmt: skip
             raise issue(f"must be {where} {unit} (got {show(value)})".replace("  (", " ("))
         return number
 
