@@ -26,7 +26,7 @@ from sandbox import geometry
 from sandbox.checks import number_problem
 from sandbox.numbers import significant
 from sandbox.config import MAX_SECONDS, GotoCommand, Obstacle, ScenarioConfig, WaitCommand, whole_steps
-from sandbox.scenario.model import expectation_keys
+from sandbox.scenario.model import NOTHING_TO_CHECK, expectation_keys
 from sandbox.scenario import problems
 from sandbox.scenario.problems import LAST, ScenarioError, path_text, show
 
@@ -181,8 +181,7 @@ def config_problems(
         if "expect.at" not in skip and expect_at_problem(e.at, end):
             add((*loc, "at"), expect_at_problem(e.at, end))
         if not e.targets and e.reached is None:
-            add(loc, "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
-                "a point's <name>_robot_x/_y, an obstacle's <name>_x/_y/_heading or reached", (*loc, LAST))  # fmt: skip
+            add(loc, NOTHING_TO_CHECK, (*loc, LAST))
         if e.command is not None and "commands" not in skip:
             problem = reached_command_problem(cfg, e)
             if problem:

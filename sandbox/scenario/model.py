@@ -555,6 +555,10 @@ def _at(v):
     return number_problem(v, ge=0)
 
 
+NOTHING_TO_CHECK = ("names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
+                    "a point's <name>_robot_x/_y, an obstacle's <name>_x/_y/_heading or reached")
+
+
 class Expect(Table):
     model_config = ConfigDict(extra="allow", json_schema_extra={
         "patternProperties": {r"^[A-Za-z_][A-Za-z0-9_]*_(x|y|heading|robot_x|robot_y)$": {"type": "number"}},
@@ -585,8 +589,7 @@ class Expect(Table):
         unknown = [k for k in data if k not in cls.model_fields and k not in keys]
         found = _unknown({k: data[k] for k in unknown}, ("at", "tolerance", "reached", "command", *keys), "expect")
         if not any(k in keys or k == "reached" for k in data):
-            found.append(((LAST,), "names nothing to check: add x, y, heading, vx, vy, omega, odo_x, odo_y, odo_heading, "
-                          "a point's <name>_robot_x/_y, an obstacle's <name>_x/_y/_heading or reached"))  # fmt: skip
+            found.append(((LAST,), NOTHING_TO_CHECK))
         try:
             out = handler({k: v for k, v in data.items() if k not in unknown})
         except ValidationError as err:
