@@ -34,7 +34,6 @@ Current follows torque along the same line, from `free_current` at zero load to
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -46,20 +45,10 @@ FLOAT_FRICTION_SMOOTHING = 1.0
 
 @dataclass(frozen=True, slots=True)
 class DCMotor:
-    """The torque-speed and current-speed lines of one gearmotor, at the wheel shaft (SI)."""
+    """The torque-speed and current-speed lines of one gearmotor, at the wheel shaft (SI); its
+    numbers meet the file's bounds (`Simulation` checks the config first)."""
 
     config: MotorConfig
-
-    def __post_init__(self) -> None:
-        c = self.config
-        for name in ("free_speed_rpm", "stall_torque", "stall_current", "voltage"):
-            value = getattr(c, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"motor {c.name!r}: {name} must be a positive number, got {value!r}")
-        if not (0 <= c.free_current < c.stall_current):
-            raise ValueError(
-                f"motor {c.name!r}: free_current must be in [0, stall_current), got {c.free_current!r}"
-            )
 
     @property
     def stall_torque(self) -> float:

@@ -4,8 +4,9 @@ import math
 
 import pytest
 
-from sandbox.config import MotorConfig
+from sandbox.config import MotorConfig, RobotConfig, ScenarioConfig, WaitCommand
 from sandbox.motor import FLOAT_FRICTION_SMOOTHING, DCMotor
+from sandbox.simulation import Simulation
 
 MOTOR = DCMotor(MotorConfig())
 
@@ -66,9 +67,11 @@ def test_current_runs_from_free_to_stall():
     "change", [{"stall_torque": 0.0}, {"free_speed_rpm": -1.0}, {"free_current": 10.0}, {"voltage": float("nan")}]
 )
 def test_bad_motor_numbers_are_value_errors(change):
+    # The config's one check (sandbox.scenario.checks.check_config) refuses them before the motor model exists.
     fields = {
         "free_speed_rpm": 312.0, "stall_torque": 2.38, "stall_current": 9.2, "free_current": 0.25, "voltage": 12.0,
     }
     fields.update(change)
-    with pytest.raises(ValueError, match=next(iter(change))):
-        DCMotor(MotorConfig(**fields))
+    robot = RobotConfig(motor=MotorConfig(**fields))
+    with pytest.raises(ValueError, match=rf"<memory>: robot\.motor\.{next(iter(change))}: must be"):
+        Simulation(ScenarioConfig(robot=robot, commands=(WaitCommand(0.1),)))
