@@ -39,6 +39,11 @@ def _swallowing(frame: FrameType | None) -> bool:
     exception and carries on."""
     while frame is not None:
         code = frame.f_code
+        caller = frame.f_back
+        if caller is not None and caller.f_code.co_name == "_call_with_frames_removed" and code.co_name != "<module>":
+            # Python called from an extension module's init, as it is imported (Cython's
+            # `Sequence.register(...)` inside numpy.random, under a bare `except: pass`).
+            return True
         pymunk = "pymunk" in code.co_filename
         if code.co_name == "__del__" or (pymunk and (code.co_name.startswith("ext_cp") or "free" in code.co_name)):
             return True
