@@ -29,8 +29,8 @@ import os
 import re
 import sys
 import warnings
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -47,8 +47,6 @@ from sandbox.scenario import (
     layer_problems,
     load_scenario,
     parse_set_option,
-    scenario_files,
-    update_expectations,
 )
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2  # 130 and 143: sandbox.interrupt.exit_code
@@ -67,6 +65,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from sandbox import cli_check  # it imports this module's helpers, so not at the top
+
     parser = _Parser(
         prog="sandbox",
         description="A 2D top-down rigid-body sandbox for FTC mecanum robots: run scenario files, "
@@ -127,13 +127,13 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="write every measured value into the [[expect]] blocks (golden files), passing ones too",
     )
-    check.set_defaults(func=_cmd_check, parser=check)
+    check.set_defaults(func=cli_check.cmd_check, parser=check)
 
     validate = sub.add_parser(
         "validate", help="check scenario files without running them", description="Validate scenario files."
     )
     validate.add_argument("paths", nargs="+", metavar="PATH", help="scenario files or folders")
-    validate.set_defaults(func=_cmd_validate, parser=validate)
+    validate.set_defaults(func=cli_check.cmd_validate, parser=validate)
 
     lst = sub.add_parser(
         "list",
@@ -501,209 +501,6 @@ def _clean_warnings():
         warnings.simplefilter("default")
         warnings.showwarning = show
         yield
-
-
-# ----------------------------------------------------------------------------- check / validate
-
-
-def _load_all(files: Sequence[Path], overrides: Mapping[str, Any] | None = None) -> list[ScenarioConfig]:
-    configs, problems = [], []
-    for path in files:
-        try:
-            configs.append(load_scenario(path, overrides or None))
-        except ScenarioError as err:
-            problems.extend(err.problems)
-    if problems:
-        raise ScenarioError(problems)
-    return configs
-
-
-@dataclass(frozen=True, slots=True)
-class _Checked:
-    """One scenario's outcome in `check`: its results, or why it has none.
-
-    `error` is a crash (a bug: any exception but ValueError); `invalid` is a ValueError
-    from the simulation, i.e. input the loader let through but the physics refused,
-    shown as ``FILE: message`` like any other bad input.
-    """
-
-    path: str
-    name: str
-    results: tuple[Any, ...]
-    error: str | None
-    invalid: str | None = None
-    warnings: tuple[str, ...] = ()
-    """How gotos failed to reach their targets (`sandbox.expect.outcome_warnings`)."""
-    detail: str | None = None
-    """A program's whole error report (its traceback) when `error` is its one-line summary."""
-
-
-def _check_one(path: str, overrides: Mapping[str, Any] | None = None) -> _Checked:
-    """Load and run one scenario (in a worker process with --jobs)."""
-    from sandbox.expect import evaluate_expectations, expectation_problems, outcome_warnings
-    from sandbox.programs import ProgramError
-    from sandbox.testing import simulate
-
-    config = load_scenario(path, overrides or None)
-    try:
-        trajectory = simulate(config)
-        results = tuple(evaluate_expectations(trajectory, past_end="skip"))
-    except ProgramError as exc:  # the program's own failure: its row says where, stderr has the traceback
-        return _Checked(path, config.name, (), exc.summary, detail=str(exc) if str(exc) != exc.summary else None)
-    except ValueError as exc:
-        return _Checked(path, config.name, (), None, str(_simulation_problem(config.source, exc)))
-    except NonFiniteState as exc:  # a row of its own, like a crash, without the class name
-        return _Checked(path, config.name, (), str(exc))
-    except Exception as exc:  # a crash in one scenario is reported in its row, the rest still run
-        return _Checked(path, config.name, (), f"{type(exc).__name__}: {exc}")
-    # An [[expect]] after the run's end is bad input found by running: its own row, exit 2.
-    problems = expectation_problems(trajectory)
-    invalid = "; ".join(str(p) for p in problems) or None
-    return _Checked(path, config.name, results, None, invalid, tuple(outcome_warnings(trajectory)))
-
-
-def _worker_ignores_ctrl_c() -> None:
-    # Ctrl-C reaches the whole process group; only the parent should react (one message,
-    # exit 130), not every worker with a traceback of its own. SIGTERM (the parent's, or
-    # the group's from `timeout`) ends a worker at once: it has nothing to clean up.
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-
-
-def _run_all(files: Sequence[Path], jobs: int, overrides: Mapping[str, Any] | None = None) -> list[_Checked]:
-    import functools
-
-    paths = [str(p) for p in files]
-    check_one = functools.partial(_check_one, overrides=overrides)
-    if jobs <= 1 or len(paths) <= 1:
-        return [check_one(p) for p in paths]
-    from concurrent.futures import ProcessPoolExecutor
-
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(paths)), initializer=_worker_ignores_ctrl_c)
-    try:
-        out = list(pool.map(check_one, paths))
-    except BaseException:
-        # An interrupt must not wait for the scenarios in flight (minutes, maybe): end the
-        # workers now (every child process, one the pool was starting as well).
-        import multiprocessing
-
-        pool.shutdown(wait=False, cancel_futures=True)
-        workers = multiprocessing.active_children()
-        for worker in workers:
-            worker.terminate()
-        for worker in workers:
-            worker.join(timeout=5)
-        raise
-    pool.shutdown()
-    return out
-
-
-def _cmd_check(args: argparse.Namespace) -> int:
-    from sandbox.expect import format_rows, format_table
-
-    if args.jobs < 1:
-        raise ScenarioError(Problem("--jobs", "", f"must be at least 1 (got {args.jobs})"))
-    files = scenario_files(args.paths)
-    overrides = _program_overrides(args.program)
-    _load_all(files, overrides)  # every file validates before anything runs
-    checked = _run_all(files, args.jobs, overrides)
-    for c in checked:
-        for line in c.warnings:
-            print(f"sandbox: warning: {_printable(c.name)}: {line}", file=sys.stderr)
-        if c.detail:
-            print(f"sandbox: error: {_printable(c.name)}: {c.detail}", file=sys.stderr)
-
-    updates, problems = [], []
-    if args.update or args.update_all:
-        checked, updates, problems = _update(checked, args.update_all)
-    rows = [(_printable(c.name), r) for c in checked for r in c.results]
-    if rows:
-        print(format_table(rows))
-    others = [
-        {"scenario": _printable(c.name), "status": _printable(_status(c))} for c in checked if c.error or c.invalid or not c.results
-    ]
-    if others:
-        print(format_rows(others, ("scenario", "status")))
-    n_fail = sum(not r.passed for _, r in rows)
-    n_err = sum(c.error is not None for c in checked)
-    n_invalid = sum(c.invalid is not None for c in checked)
-    print(
-        f"{_count(len(checked), 'scenario')}, {_count(len(rows), 'expectation')}: {len(rows) - n_fail} passed, "
-        f"{n_fail} failed"
-        + (f", {_count(n_invalid, 'scenario')} could not run" if n_invalid else "")
-        + (f", {_count(n_err, 'scenario')} crashed" if n_err else "")
-    )
-    if args.update or args.update_all:
-        for path, n in updates:
-            print(f"updated {_printable(str(path))}: {_count(n, 'expected value')}")
-        scope = "--update-all: every measured value" if args.update_all else "--update: failed expectations only"
-        print(f"updated {_count(sum(n for _, n in updates), 'expected value')} in total ({scope})")
-    if problems:  # a file --update could not write: bad input, like the loader's
-        raise ScenarioError(problems)
-    # A failed expectation or a crash is 1; bad input found only by the physics is 2,
-    # like bad input the loader finds; the first of those in that order wins.
-    if n_fail or n_err:
-        return EXIT_FAILED
-    return EXIT_USAGE if n_invalid else EXIT_OK
-
-
-def _update(checked: Sequence[_Checked], every: bool) -> tuple[list[_Checked], list[tuple[str, int]], list[Problem]]:
-    """Write the measured values into the files (`--update`: the failed ones; `--update-all`:
-    all); each scenario's results as the file now has them, the counts written, the problems."""
-    from sandbox.scenario.files import written_value
-
-    out, updates, problems = [], [], []
-    for c in checked:
-        chosen = [r for r in c.results if r.updatable and (every or not r.passed)]
-        try:
-            n = update_expectations(c.path, chosen) if chosen else 0
-        except ScenarioError as err:
-            problems.extend(err.problems)
-            out.append(c)
-            continue
-        updates += [(c.path, n)] if n else []
-        # The table then shows what the file now expects, measured against it.
-        as_written = {id(r): written_value(r) for r in chosen}
-        results = tuple(r if id(r) not in as_written else replace(
-            r, expected=as_written[id(r)], error=r.expected + r.error - as_written[id(r)],
-            passed=abs(r.expected + r.error - as_written[id(r)]) <= r.tolerance) for r in c.results)  # fmt: skip
-        out.append(replace(c, results=results))
-    return out, updates, problems
-
-
-def _status(c: _Checked) -> str:
-    if c.invalid:
-        return f"error: {c.invalid}"
-    return c.error or "ran; no [[expect]] blocks"
-
-
-def _cmd_validate(args: argparse.Namespace) -> int:
-    from sandbox import simulation
-
-    files = scenario_files(args.paths)
-    problems = []
-    for path in files:
-        try:
-            config = load_scenario(path)
-        except ScenarioError as err:
-            problems.extend(err.problems)
-            continue
-        try:
-            # Building the simulation (not running it) meets the physics' own limits too.
-            sim = simulation.Simulation(config)
-        except ValueError as err:
-            problems.append(_simulation_problem(config.source, err))
-            continue
-        runs = _count(len(config.commands), "command") if config.program is None else f"program {sim.program_name}"
-        print(
-            f"ok  {_printable(str(path))}: {_printable(config.name)}, {_printable(runs)}, up to {decimals(config.end_time, 3)} s, "
-            f"{_count(len(config.expect), '[[expect]] block')} ({_count(sum(len(e.targets) for e in config.expect), 'value')})"
-        )
-    if problems:
-        raise ScenarioError(problems)
-    return EXIT_OK
 
 
 # ----------------------------------------------------------------------------- list / bench

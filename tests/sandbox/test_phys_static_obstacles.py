@@ -52,16 +52,16 @@ def test_ten_thousand_static_obstacles_are_not_recorded_every_tick(monkeypatch):
 
 def test_a_static_obstacle_is_found_by_expectations_and_the_renderer_beside_a_moving_one():
     config = load_scenario("push-element")
-    wall = Obstacle(x=0.5, y=-0.9, heading=0.25, width=0.1, height=0.3, name="wall")
+    post = Obstacle(x=0.5, y=-0.9, heading=0.25, width=0.1, height=0.3, name="post")
     config = config.__class__(**{**{f: getattr(config, f) for f in config.__dataclass_fields__},
                                  "field": FieldConfig(size=config.field.size,
-                                                      obstacles=(*config.field.obstacles, wall))})
+                                                      obstacles=(*config.field.obstacles, post))})
     trajectory = Simulation(config).run()
     moving = trajectory.obstacle_poses[:, 0]
     assert np.ptp(moving[:, 0]) > 0.1  # the element was pushed
     assert (trajectory.obstacle_poses[:, 1] == [0.5, -0.9, 0.25]).all()
     final = trajectory.final
-    assert (final["wall_x"], final["wall_y"], final["wall_heading"]) == (0.5, -0.9, 0.25)
+    assert (final["post_x"], final["post_y"], final["post_heading"]) == (0.5, -0.9, 0.25)
     assert all(r.passed for r in evaluate_expectations(trajectory))
     state = TrajectorySampler(trajectory).at(float(trajectory.t[-1]) / 2)
     assert state.obstacle_poses[1].tolist() == [0.5, -0.9, 0.25]

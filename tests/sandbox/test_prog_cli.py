@@ -119,7 +119,8 @@ def test_a_program_that_never_yields_stops_with_a_message_also_in_check_workers(
         _write(tmp_path, name, 'duration = 1\n[program]\nfile = "forever.py"\ntick_timeout = 0.3\n')
     assert main(["check", "--jobs", "2", str(tmp_path / "a.toml"), str(tmp_path / "b.toml")]) == 1
     out = capsys.readouterr().out
-    assert out.count("took longer than 0.3 s of wall time and was stopped in run at forever.py:5") == 2
+    stopped = "took longer than 0.3 s of wall time and was stopped in run at forever.py:5"
+    assert out.count(stopped) == 2  # the message, not a timing
     assert "2 scenarios crashed" in out
 
 

@@ -180,7 +180,8 @@ def test_a_tick_past_the_wall_time_limit_stops_the_run_even_through_bare_except(
     with pytest.raises(ProgramError) as info:
         Simulation(config, program=Stuck).run()
     assert info.value.kind == "timeout" and info.value.tick == 3
-    assert "took longer than 0.2 s of wall time" in str(info.value)
+    stopped = "took longer than 0.2 s of wall time"
+    assert stopped in str(info.value)  # the message, not a timing
     assert len(info.value.trajectory) == 4
 
 
