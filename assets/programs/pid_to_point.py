@@ -20,16 +20,30 @@ from kinematics.tracking import TrackingPod, TwoPodImuOdometry
 from kinematics.transforms import rotate_field_to_robot, wrap_angle
 
 
+def number(name, value, positive=False):
+    """`value` as a float, or a ValueError saying which param is wrong."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {value!r}")
+    if positive and value <= 0:
+        raise ValueError(f"{name} must be > 0, got {value!r}")
+    return float(value)
+
+
 class PidToPoint:
     def __init__(self, points, start=(0, 0, 0), localizer="wheels", kp=0.08, kd=0.012, kp_turn=1.2,
                  max_power=1.0, tolerance=0.5, heading_tolerance=2.0):
+        # Check the params here, so a typo in the scenario's [program] params is one clear
+        # line before the run, not a crash in the middle of it.
         if localizer not in ("wheels", "pods"):
             raise ValueError(f'localizer must be "wheels" or "pods", got {localizer!r}')
-        self.points = [(float(x), float(y), math.radians(h)) for x, y, h in points]
-        self.start = Pose(float(start[0]), float(start[1]), math.radians(start[2]))
+        self.points = [(number("x", x), number("y", y), math.radians(number("heading", h))) for x, y, h in points]
+        x, y, h = start
+        self.start = Pose(number("start x", x), number("start y", y), math.radians(number("start heading", h)))
         self.localizer = localizer
-        self.kp, self.kd, self.kp_turn, self.max_power = kp, kd, kp_turn, max_power
-        self.tolerance, self.heading_tolerance = tolerance, math.radians(heading_tolerance)
+        self.kp, self.kd, self.kp_turn = number("kp", kp), number("kd", kd), number("kp_turn", kp_turn)
+        self.max_power = number("max_power", max_power, positive=True)
+        self.tolerance = number("tolerance", tolerance, positive=True)
+        self.heading_tolerance = math.radians(number("heading_tolerance", heading_tolerance, positive=True))
 
     def init(self, robot):
         if self.localizer == "wheels":
