@@ -30,11 +30,12 @@ Adding a key is one model field, plus at most one conversion line:
            ...
            track_slip: Amount("", ge=0, le=1) = F(0, "Rollers' slip ratio")
 
-   `Num` is the one number check (finite, bounds, `integer`, `kind="length"`/`"angle"` for a
-   quantity in the file's units, `sane=(lo, hi)` SI bounds for the physics); `Coord`, `Angle`,
-   `Size(lo, hi)`, `Amount(unit, lo, hi)`, `Seconds` are the common ones; `choice(...)` a
-   fixed set of words, `plain_name(...)`, `Check(test)` anything else. A new table is a
-   `Table` subclass (`_inline = True` for an inline table such as `{ x, y }`).
+   The value types come from `values.py`: `Num` is the one number check (finite, bounds,
+   `integer`, `kind="length"`/`"angle"` for a quantity in the file's units, `sane=(lo, hi)`
+   SI bounds for the physics); `Coord`, `Angle`, `Size(lo, hi)`, `Amount(unit, lo, hi)`,
+   `Seconds` are the common ones; `choice(...)` a fixed set of words, `plain_name(...)`,
+   `Check(test)` anything else; a new type of value goes there too. A new table is a
+   `Table` subclass in `model.py` (`_inline = True` for an inline table such as `{ x, y }`).
 2. the conversion: `convert._si` copies every key whose name the config dataclass also has
    (lengths and angles converted by their kind, defaults from the preset or the dataclass),
    so a key named as its config field needs no line at all; otherwise one line in

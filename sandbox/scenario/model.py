@@ -2,168 +2,51 @@
 
 A `Length` is in the file's ``[units] length`` and an `Angle` in its ``[units] angle``; a
 default shown here is in inches and degrees, and converts as such whatever the file's units.
-Physical bounds (`sane`, SI) keep degenerate bodies from pymunk. `sandbox.scenario.convert`
-turns a validated `Scenario` into the SI `ScenarioConfig`.
+Physical bounds (`sane`, SI) keep degenerate bodies from pymunk. The value types the keys
+are declared with (`Num`, `Check`, `Coord`, `Table`, ...) live in `sandbox.scenario.values`
+and are importable from here too. `sandbox.scenario.convert` turns a validated `Scenario`
+into the SI `ScenarioConfig`.
 """
 
 from __future__ import annotations
 
 import difflib
 import math
-import re
 from collections.abc import Mapping
 from typing import Annotated, Any, ClassVar, Literal
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, create_model, model_validator
-from pydantic_core import core_schema
+from pydantic import ConfigDict, Discriminator, Field, Tag, ValidationError, create_model, model_validator
 
-from sandbox.checks import bounds_text, number_problem
-from sandbox.numbers import significant
-from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS, SETTLE_LIMIT, TICK_TIMEOUT, Units
+from sandbox.checks import number_problem
+from sandbox.config import ANGLE_UNITS, LAYERS, LENGTH_UNITS, MAX_SECONDS, SETTLE_LIMIT, TICK_TIMEOUT
 from sandbox.programs.gamepad import BUTTONS, FIELDS, STICKS
 from sandbox.scenario.problems import LAST, choice_message, issue, issues, show, suggest
-
-PLAIN_NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
-
-
-class Num:
-    """A number: finite, within `gt`/`ge`/`lt`/`le` (in the file's units, or SI with
-    `si_bounds`), an integer if asked, and within `sane` (SI) for the physics to mean
-    anything. `kind` "length" or "angle" converts with the file's units; `unit` names others."""
-
-    def __init__(self, *, gt=None, ge=None, lt=None, le=None, integer=False, kind=None, unit="", sane=None, si_bounds=False):
-        self.bounds, self.integer, self.kind, self.unit = dict(gt=gt, ge=ge, lt=lt, le=le), integer, kind, unit
-        self.sane, self.si_bounds = sane or (None, None), si_bounds
-
-    def __get_pydantic_core_schema__(self, source, handler):
-        return core_schema.with_info_plain_validator_function(self.validate)
-
-    def __get_pydantic_json_schema__(self, schema, handler):
-        names = dict(gt="exclusiveMinimum", ge="minimum", lt="exclusiveMaximum", le="maximum")
-        out = {"type": "integer" if self.integer else "number"}
-        out.update({names[k]: v for k, v in self.bounds.items() if v is not None and not (self.si_bounds and k in "ltle")})
-        lo, hi = self.sane if self.kind is None else (None, None)  # a length's bounds depend on the file's units
-        out.update({k: v for k, v in (("minimum", lo), ("maximum", hi)) if v is not None})
-        return out
-
-    def factor(self, units: Units) -> float:
-        return {"length": units.metres_per_length, "angle": units.radians_per_angle}.get(self.kind, 1.0)
-
-    def validate(self, value, info=None):
-        units = ((info.context if info is not None else None) or {}).get("units", Units())
-        f = self.factor(units) if self.si_bounds else 1.0
-        problem = number_problem(value, integer=self.integer, **{k: v if v is None else v / f for k, v in self.bounds.items()})
-        if problem:
-            raise issue(f"{problem} (got {show(value)})")
-        number = int(value) if self.integer else float(value)
-        # The bounds in the file's units, as the message writes them, so the message and the check agree.
-        # A length or angle gets a tenth of a percent of slack, so a value at a bound in inches
-        # is still inside in metres.
-        lo, hi = (None if b is None else float(significant(b / self.factor(units))) for b in self.sane)
-        slack = 1e-3 if self.kind else 0.0
-        if (lo is not None and not number >= lo - abs(lo) * slack) or (hi is not None and not number <= hi + abs(hi) * slack):
-            unit = {"length": units.length, "angle": units.angle}.get(self.kind, self.unit)
-            where = f"within [{significant(lo)}, {significant(hi)}]" if lo is not None and hi is not None else (
-                f"at least {significant(lo)}" if lo is not None else f"at most {significant(hi)}")  # fmt: skip
-            raise issue(f"must be {where} {unit} (got {show(value)})".replace("  (", " ("))
-        return number
-
-    def describe(self) -> str:
-        """The bounds for a person, as the README table shows them."""
-        unit = {"length": "(length)", "angle": "(angle)"}.get(self.kind, self.unit)
-        lo, hi = self.sane if self.kind is None else (None, None)
-        bounds = {k: v for k, v in self.bounds.items() if v is not None and not self.si_bounds}
-        text = bounds_text(**bounds) if bounds else ""
-        if lo is not None or hi is not None:
-            text = bounds_text(ge=lo, le=hi)
-        return " ".join(x for x in (unit, text) if x)
-
-
-class Check:
-    """A value checked by `test(value) -> problem or None` before (or, `after`, once typed;
-    or, `soft`, beside) the rest of its validation; `then` maps a value that passed."""
-
-    def __init__(self, test, after=False, schema: Any = None, then=None, soft=False):
-        self.test, self.after, self.schema, self.then, self.soft = test, after, schema or {}, then, soft
-
-    def __get_pydantic_core_schema__(self, source, handler):
-        if self.soft:
-            return core_schema.no_info_wrap_validator_function(self.beside, handler(source))
-        kind = core_schema.no_info_after_validator_function if self.after else core_schema.no_info_before_validator_function
-        return kind(self.validate, handler(source))
-
-    def __get_pydantic_json_schema__(self, schema, handler):
-        inner = handler(schema)
-        return self.schema(inner) if callable(self.schema) else {**inner, **self.schema}
-
-    def validate(self, value):
-        problem = self.test(value)
-        if problem:
-            raise problem if isinstance(problem, Exception) else issue(f"{problem} (got {show(value)})")
-        return value if self.then is None else self.then(value)
-
-    def beside(self, value, handler):
-        problem = self.test(value)
-        try:
-            out = handler(value)
-        except ValidationError as err:
-            raise issues([], also=problem, more=err) from None
-        if problem is not None:
-            raise problem
-        return out
-
-
-def choice(*values: str, synonyms: Mapping[str, str] | None = None) -> Any:
-    def test(v):
-        return None if isinstance(v, str) and v in values else issue(choice_message(v, values, synonyms))
-
-    return Annotated[str, Check(test, schema={"enum": list(values)})]
-
-
-def plain_name(message: str, empty: bool = True) -> Any:
-    return Annotated[str, Check(lambda v: None if (empty and not v) or re.fullmatch(PLAIN_NAME, v) else message,
-                                after=True, schema={"pattern": PLAIN_NAME})]  # fmt: skip
-
-
-def shaped(test, message: str) -> Check:
-    return Check(lambda v: None if test(v) else message)
+from sandbox.scenario.values import (  # noqa: F401 - PLAIN_NAME too: every value type is importable from here
+    PLAIN_NAME,
+    Amount,
+    Angle,
+    Check,
+    Coord,
+    F,
+    Num,
+    Number,
+    Power,
+    Rate,
+    Seconds,
+    Size,
+    Speed,
+    Table,
+    Vertex,
+    choice,
+    plain_name,
+    shaped,
+)
 
 
 def _unknown(v: Mapping, keys: tuple[str, ...], here: str) -> list:
     from sandbox.scenario.problems import table_homes
 
     return [((k,), f"{suggest(str(k), keys, here, *table_homes(Scenario))} (got {show(x)})") for k, x in v.items() if k not in keys]
-
-
-Number = Annotated[float, Num()]
-Coord = Annotated[float, Num(kind="length")]
-Vertex = Annotated[float, Num(kind="length", sane=(-1000.0, 1000.0))]
-Angle = Annotated[float, Num(kind="angle")]
-Speed = Annotated[float, Num(gt=0, kind="length")]  # length per second: converts as a length
-Seconds = Annotated[float, Num(gt=0, unit="s", sane=(None, MAX_SECONDS))]
-Power = Annotated[float, Num(ge=-1, le=1)]
-Rate = Annotated[float, Num(gt=0, le=100_000, unit="Hz", sane=(1.0, None))]
-
-
-def Size(lo: float | None = None, hi: float | None = 1e6) -> Any:  # noqa: N802 - a type, read like one
-    """A positive length, within [lo, hi] m for the physics to mean anything."""
-    return Annotated[float, Num(gt=0, kind="length", sane=(lo, hi))]
-
-
-def Amount(unit: str, lo=None, hi=None, **bounds) -> Any:  # noqa: N802
-    """A positive quantity in `unit` (or one with other `bounds`), within [lo, hi]."""
-    return Annotated[float, Num(**(bounds or {"gt": 0}), unit=unit, sane=(lo, hi))]
-
-
-class Table(BaseModel):
-    """A TOML table: no unknown keys, no type coercion ("1" is not 1)."""
-
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
-    _inline: ClassVar[bool] = False
-
-
-def F(default: Any = ..., text: str = "") -> Any:  # noqa: N802 - pydantic's Field, shorter
-    return Field(default, description=text)
 
 
 # ----------------------------------------------------------------------------- tables
