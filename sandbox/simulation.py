@@ -421,9 +421,10 @@ class Simulation:
     def _record(self, pose: tuple[float, float, float], angles) -> None:
         rows = self._rows
         drive = self.drivetrain
+        vx, vy, omega = twist = (drive.vx, drive.vy, drive.omega)
         rows["t"].append(self._steps / self.physics_hz)
         rows["pose"].append(pose)
-        rows["twist"].append((drive.vx, drive.vy, drive.omega))
+        rows["twist"].append(twist)
         rows["wheel_speeds"].append(tuple(drive.wheel_speeds))
         rows["powers"].append(tuple(drive.powers))
         rows["wheel_forces"].append(drive.wheel_forces() if self._steps else (0.0, 0.0, 0.0, 0.0))
@@ -431,12 +432,15 @@ class Simulation:
         self._slip_since_row = [False, False, False, False]
         rows["wheel_angles"].append(angles)
         rows["contacts"].append(self._contacts())
-        if self.world.moving:
-            rows["obstacle_poses"].append(tuple(ob.pose() for ob in self.world.moving))
+        moving = self.world.moving
+        if moving:
+            rows["obstacle_poses"].append(tuple(ob.pose() for ob in moving))
         # NaN and infinity survive a sum: one cheap test a row stops a diverging run early
         # (the wheels feed the chassis, so their NaN reaches the twist within a step).
-        if not math.isfinite(sum(pose) + sum(rows["twist"][-1])
-                             + (sum(map(sum, rows["obstacle_poses"][-1])) if self.world.moving else 0.0)):
+        # Written out, not sum(): this runs every control tick (see sandbox.bench).
+        x, y, theta = pose
+        if not math.isfinite(x + y + theta + vx + vy + omega
+                             + (sum(map(sum, rows["obstacle_poses"][-1])) if moving else 0.0)):
             require_last_row_finite(self.config, rows)  # NonFiniteState, naming the body and the time
         robot = self.robot
         if robot is None:

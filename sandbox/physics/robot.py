@@ -55,6 +55,7 @@ import numpy as np
 import pymunk
 
 from kinematics import MecanumKinematics
+from kinematics.rotation import rotate_by
 from kinematics.transforms import rotate_field_to_robot
 from sandbox.checks import positive_number
 from sandbox.config import GRAVITY, RobotConfig
@@ -238,8 +239,12 @@ class Drivetrain:
             m3 = ts * (p3 - w3 * kf)
 
         # The twist as the body frame at the end of the step will see it (turned by omega dt).
+        # R(turn)^T as `rotate_field_to_robot` computes it, with `rotate_by` called directly:
+        # one Python call a rotation fewer, twice a step, in the hot loop (see sandbox.bench).
+        cos, sin = math.cos, math.sin
         om = self.omega
-        vx, vy = rotate_field_to_robot(om * dt, self.vx, self.vy)
+        turn = om * dt
+        vx, vy = rotate_by(cos(turn), -sin(turn), self.vx, self.vy)
         h00, h01, h02, h10, h11, h12, h20, h21, h22, h30, h31, h32 = self._h_flat
         inv_dt, inv_j = self._inv_dt, self._inv_j
         r0 = (w0 - (h00 * vx + h01 * vy + h02 * om)) * inv_dt + m0 * inv_j
@@ -270,7 +275,8 @@ class Drivetrain:
 
         body = self.body
         vx, vy = body.velocity
-        self.vx, self.vy = rotate_field_to_robot(body.angle, vx, vy)
+        angle = body.angle
+        self.vx, self.vy = rotate_by(cos(angle), -sin(angle), vx, vy)
         self.omega = body.angular_velocity
         k = self._dt_over_j
         self.wheel_speeds = [w0 + k * (m0 - t0), w1 + k * (m1 - t1), w2 + k * (m2 - t2), w3 + k * (m3 - t3)]
