@@ -38,6 +38,7 @@ from sandbox import __version__
 from sandbox.config import LAYERS, ScenarioConfig
 from sandbox.interrupt import describe, exit_code, handled_signals
 from sandbox.numbers import decimals
+from sandbox.outcomes import STILL_RATE
 from sandbox.trajectory import NonFiniteState
 from sandbox.scenario import (
     DEFAULT_SCENARIO,
@@ -320,7 +321,10 @@ def format_final(config: ScenarioConfig, final: dict[str, Any]) -> str:
         return line
     # "end" is where the run stopped, not where the robot came to rest: say so.
     hint = " after settling" if config.settle else "; settle = true runs on until it stops"
-    return f"{line}; still moving at {n['speed']} {u.length}/s{hint}"
+    moving = f"still moving at {n['speed']} {u.length}/s"
+    if abs(u.angle_to_si(final["omega"])) >= STILL_RATE:  # a robot turning on the spot is moving too
+        moving += f" and turning at {decimals(abs(final['omega']), 3)} {u.angle}/s"
+    return f"{line}; {moving}{hint}"
 
 
 def _warn_outcomes(name: str, trajectory) -> None:

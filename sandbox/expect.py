@@ -333,11 +333,18 @@ def summary_dict(trajectory: Trajectory, results: Sequence[ExpectationResult],
         "expectations": [r.as_dict() for r in results],
         "problems": [str(p) for p in problems],
         "program": trajectory.program,
-        "telemetry": dict(trajectory.telemetry[-1]) if trajectory.telemetry else {},
+        "telemetry": _json_telemetry(trajectory.telemetry[-1]) if trajectory.telemetry else {},
         "warnings": list(trajectory.warnings),
         "error": trajectory.error,
         "passed": all(r.passed for r in results) and not problems and trajectory.error is None,
     }
+
+
+def _json_telemetry(values: Mapping[str, Any]) -> dict[str, Any]:
+    """The program's last telemetry for JSON: a NaN or infinity it set becomes the string
+    "nan" / "inf" / "-inf" (as the live page shows it), since strict JSON parsers refuse the
+    bare tokens; every other value as it was."""
+    return {k: repr(v) if isinstance(v, float) and not math.isfinite(v) else v for k, v in values.items()}
 
 
 def write_summary(path: str | os.PathLike[str], trajectory: Trajectory, results: Sequence[ExpectationResult],

@@ -6,9 +6,11 @@ run names scenario folders or files, either on the command line::
     pytest --scenarios assets/scenarios
 
 or in the project's ini file (``sandbox_scenarios = assets/scenarios``, paths relative
-to the ini file). Each `.toml` under those paths that has `[[expect]]` blocks becomes
-one test item; a failure shows the expectation table in the scenario's units, and a
-file that does not validate shows its errors.
+to the ini file). Each `.toml` under those paths becomes one test item, as `sandbox check`
+runs every file it is given: a failure shows the expectation table in the scenario's
+units, a file that does not validate shows its errors, and a program that crashes or
+hangs shows its own traceback. A file with no `[[expect]]` passes when it runs to its end,
+so a misspelt `[[expct]]` or a broken file cannot drop out of the suite unseen.
 
 A failing item keeps its run's `trajectory.csv`, `summary.json`, `final.png` and
 `plots.png` in a folder that the failure message names: ``--scenario-outputs DIR``
@@ -24,7 +26,6 @@ runs just that file.
 from __future__ import annotations
 
 import tempfile
-import tomllib
 from pathlib import Path
 
 import pytest
@@ -39,7 +40,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         action="append",
         default=[],
         metavar="PATH",
-        help="collect the scenario files (.toml with [[expect]]) in PATH as tests; may repeat",
+        help="collect the scenario files (every .toml) in PATH as tests; may repeat",
     )
     group.addoption(
         "--scenario-outputs",
@@ -81,13 +82,7 @@ def pytest_collect_file(file_path: Path, parent: pytest.Collector):
     resolved = file_path.resolve()
     if not any(_within(resolved, r) for r in roots):
         return None
-    try:
-        data = tomllib.loads(file_path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-        return ScenarioFile.from_parent(parent, path=file_path)  # let the item report the problem
-    if "expect" not in data:
-        return None
-    return ScenarioFile.from_parent(parent, path=file_path)
+    return ScenarioFile.from_parent(parent, path=file_path)  # the item reports a file it cannot read
 
 
 class ScenarioFile(pytest.File):

@@ -196,6 +196,7 @@ class Simulation:
         self._imu = Imu(robot_config.imu, robot_config.start.theta, np.random.default_rng((config.seed, 1)))
         self._tick_of_angle = robot_config.encoder_cpr / (2.0 * math.pi)
         self._last_reading_time = 0.0
+        self._imu_reading = (0.0, 0.0)  # what the program read this row (a reset_yaw after does not change it)
         self._pads = [GamepadState(), GamepadState()]
         self._pad_live: list[GamepadState | None] = [None, None]
         self._pad_replaced = [False, False]
@@ -393,7 +394,7 @@ class Simulation:
             motor.velocity = (position - motor.position) / elapsed if elapsed > 0 else 0.0
             motor.position = position
         imu = robot.imu
-        imu.heading, imu.rate = self._imu.read(pose[2], self.drivetrain.omega, t)
+        imu.heading, imu.rate = self._imu_reading = self._imu.read(pose[2], self.drivetrain.omega, t)
         if self.pods is not None:
             for pod, value in zip(robot.pods.values(), self.pods.read()):
                 pod.position = value
@@ -453,7 +454,7 @@ class Simulation:
             rows["pods"].append(tuple(pod.position for pod in robot.pods.values()))
         rows["motor_ticks"].append(tuple(m.position for m in robot.motors))
         rows["motor_velocity"].append(tuple(m.velocity for m in robot.motors))
-        rows["imu"].append((robot.imu.heading, robot.imu.rate))
+        rows["imu"].append(self._imu_reading)
         rows["gamepads"].append((robot.gamepad1, robot.gamepad2))
         rows["telemetry"].append(dict(robot.telemetry))
 

@@ -7,8 +7,9 @@ angles in radians, time in seconds, whatever the scenario file uses for its own 
   ``power`` to set, in [-1, 1] (out of range is clipped and counted in the run's
   warnings; NaN is an error). Positive power drives a wheel forward: there are no motor
   directions to reverse. ``position`` is the encoder in ticks (``cpr`` per wheel
-  revolution; with cpr 0, the exact wheel angle in radians), ``velocity`` its change per
-  second over the last control period.
+  revolution; with encoder_cpr 0, the exact wheel angle in radians, and ``cpr`` is then
+  2 pi, so ``position / cpr`` is always wheel turns), ``velocity`` its change per second
+  over the last control period.
 - ``robot.imu``: ``heading`` (yaw, zero at the start, counter-clockwise, in (-pi, pi]),
   ``rate`` (rad/s), ``reset_yaw()``.
 - ``robot.pods["name"]``: a tracking wheel's ``position`` in ticks, and its mount
@@ -53,8 +54,11 @@ class Motor:
 
     def __init__(self, name: str, cpr: float):
         self.name = name
-        self.cpr = cpr
-        """Encoder ticks per wheel revolution (0: `position` is the wheel angle in radians)."""
+        # With exact encoders (encoder_cpr 0) a position is the wheel angle in radians, so a
+        # turn is 2 pi "counts": then ``position / cpr`` is wheel turns either way, and a
+        # program written for a real encoder (ticks / cpr * 2 pi r) measures the right distance.
+        self.cpr = cpr if cpr else 2.0 * math.pi
+        """Counts per wheel revolution: the scenario's encoder_cpr, or 2 pi when that is 0."""
         self._power = 0.0
         self.position: float = 0
         """Encoder ticks (whole counts), or the exact wheel angle in radians when cpr is 0."""
@@ -85,8 +89,11 @@ class ImuView:
         self.reset_requested = False
 
     def reset_yaw(self) -> None:
-        """Read zero from the next tick on, at the heading the robot has now (FTC's resetYaw)."""
+        """Make the heading read zero at the heading the robot has now (FTC's resetYaw): at
+        once, so ``reset_yaw()`` then ``heading`` reads 0 in the same tick, as on a real hub,
+        and from the next tick on relative to this tick's heading."""
         self.reset_requested = True
+        self.heading = 0.0
 
     def __repr__(self) -> str:
         return f"Imu(heading={self.heading:.6g} rad, rate={self.rate:.6g} rad/s)"

@@ -241,6 +241,11 @@ def run_end(cfg: ScenarioConfig, skip: Iterable[str] = ()) -> float:
     return cfg.timeline_end if "commands" not in skip else 0.0
 
 
+GAMEPAD_UNREAD = ("only a program reads the gamepads ([program], or --program); the [[commands]] timeline "
+                  "would ignore these entries")
+"""Why `[[gamepad]]` beside a timeline is refused: the drive would silently not happen."""
+
+
 def program_problems(cfg: ScenarioConfig, skip: Iterable[str] = ()) -> list[tuple[tuple[Any, ...], str, tuple[Any, ...]]]:
     """`[program]` against the rest: one program per run, and a file or bundled name that exists.
     Whether the file imports and names a program is found when the run starts (its code runs then)."""
@@ -249,9 +254,13 @@ def program_problems(cfg: ScenarioConfig, skip: Iterable[str] = ()) -> list[tupl
     from sandbox.programs.loader import bundled_programs
 
     spec = cfg.program
-    if spec is None or "program" in skip:
+    if "program" in skip:
         return []
     out = []
+    if spec is None:
+        if cfg.gamepad and cfg.commands and "gamepad" not in skip and "commands" not in skip:
+            out.append((("gamepad",), GAMEPAD_UNREAD + f" (got {len(cfg.gamepad)} {'entry' if len(cfg.gamepad) == 1 else 'entries'})", CROSS))
+        return out
     if cfg.commands and "commands" not in skip:
         out.append((("program",), "a scenario runs one program: either [program] or a [[commands]] timeline, not both "
                     f"(got {len(cfg.commands)} commands)", CROSS))  # fmt: skip
@@ -299,6 +308,8 @@ def check_config(cfg: ScenarioConfig, physics_only: bool = False) -> None:
     try:
         parse_scenario(doc, cfg.source, default_name=cfg.name)
     except ScenarioError as err:
-        kept = [p for p in err.problems if not (physics_only and p.message.startswith("target lies outside the field"))]
+        # A program handed to Simulation reads the gamepads although the config names none.
+        kept = [p for p in err.problems if not (physics_only and p.message.startswith(("target lies outside the field",
+                                                                                       GAMEPAD_UNREAD)))]
         if kept:
             raise ScenarioError(kept) from None

@@ -176,3 +176,21 @@ def test_csv_columns_hold_what_the_program_read(tmp_path):
     np.testing.assert_array_equal(cols["telemetry_ticks"], cols["ticks_lf"])
     np.testing.assert_allclose(cols["imu_heading"], np.degrees(traj.imu[:, 0]))
     assert "gamepad1_a" not in cols  # nobody touched the pads
+
+
+def test_a_gamepad_timeline_beside_commands_is_refused_since_nothing_would_read_it():
+    text = "[[commands]]\nwait = 1\n\n[[gamepad]]\nat = 0.5\nleft_stick_y = -1\n"
+    with pytest.raises(ScenarioError) as info:
+        load_scenario_text(text, "gp.toml")
+    assert str(info.value) == ("gp.toml: gamepad: only a program reads the gamepads ([program], or --program); "
+                               "the [[commands]] timeline would ignore these entries (got 1 entry)")
+
+
+def test_a_nan_the_program_sets_in_telemetry_keeps_summary_json_strict(tmp_path):
+    (tmp_path / "nan.py").write_text("class Nan:\n    def loop(self, robot):\n"
+                                     "        robot.telemetry['n'] = float('nan')\n        robot.telemetry['big'] = -float('inf')\n")
+    (tmp_path / "nan.toml").write_text('duration = 0.1\n[program]\nfile = "nan.py"\n')
+    assert main(["run", str(tmp_path / "nan.toml"), "--no-video", "--quiet", "--out", str(tmp_path / "out")]) == 0
+    text = (tmp_path / "out" / "summary.json").read_text()
+    summary = json.loads(text, parse_constant=lambda token: pytest.fail(f"summary.json holds bare {token}"))
+    assert summary["telemetry"] == {"n": "nan", "big": "-inf"}

@@ -234,3 +234,20 @@ def test_reset_yaw_zeroes_the_heading_from_the_next_tick():
     turned = traj.pose[:, 2] - traj.pose[20, 2]  # the zero is the heading at tick 20
     np.testing.assert_allclose(traj.imu[21:, 0], turned[21:], atol=1e-12)
     np.testing.assert_allclose(traj.imu[:21, 0], traj.pose[:21, 2], atol=1e-12)
+
+
+def test_reset_yaw_reads_zero_at_once_in_the_same_tick():
+    seen = []
+
+    class ResetThenRead:
+        def loop(self, robot):
+            robot.set_powers(-0.4, -0.4, 0.4, 0.4)
+            if robot.tick == 20:
+                before = robot.imu.heading
+                robot.imu.reset_yaw()
+                seen.append((before, robot.imu.heading))
+
+    traj = Simulation(ScenarioConfig(duration=1.0), program=ResetThenRead()).run()
+    (before, after), = seen
+    assert before == traj.imu[20, 0] and before > 0.1  # turning, and the CSV keeps what was read
+    assert after == 0.0  # as FTC's resetYaw: the next read is zero, not the old heading

@@ -381,3 +381,14 @@ def test_assert_pose_near_after_the_end_fails_naming_the_end():
     assert_pose_near(trajectory, x=0, y=0, heading=0, at=0.0)
     with pytest.raises(AssertionError, match=r'pose of "demo" at t = 4.5 s: the run ended at 0 s'):
         assert_pose_near(trajectory, x=0, y=0, at=4.5)
+
+
+def test_the_line_says_a_robot_turning_on_the_spot_is_still_moving():
+    from sandbox.cli import format_final
+    from sandbox.config import ScenarioConfig
+
+    # 26.8 deg/s on the spot: no linear speed, but far above the 0.5 deg/s still rate.
+    final = {"t": 3.0, "x": 0.0, "y": 0.0, "heading": 90.0, "vx": 0.0, "vy": 0.0, "omega": 26.8,
+             "speed": 0.0, "still": False}
+    line = format_final(ScenarioConfig(), final)
+    assert line.endswith("; still moving at 0 in/s and turning at 26.8 deg/s; settle = true runs on until it stops")

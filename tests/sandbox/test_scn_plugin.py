@@ -26,13 +26,14 @@ def test_nothing_is_collected_unless_asked(pytester):
     result.assert_outcomes(passed=1)
 
 
-def test_scenarios_option_collects_files_with_expectations(pytester):
+def test_scenarios_option_collects_every_scenario_file(pytester):
     _layout(pytester)
     result = pytester.runpytest("-p", "no:cacheprovider", "--scenarios", "scen", "-v")
-    result.assert_outcomes(passed=2, failed=2)  # test_plain + good; bad + broken
+    result.assert_outcomes(passed=3, failed=2)  # test_plain + good + no_expect; bad + broken
     result.stdout.fnmatch_lines(["*scen/bad.toml::bad FAILED*", "*scen/good.toml::good PASSED*"])
+    # A file without [[expect]] still runs, as `sandbox check` runs it: it passes by running.
+    result.stdout.fnmatch_lines(["*scen/no_expect.toml::no_expect PASSED*"])
     text = result.stdout.str()
-    assert "no_expect" not in text
     # The failure reads as the expectation table, in the file's units, not a traceback.
     result.stdout.fnmatch_lines(
         [
@@ -91,3 +92,20 @@ def test_assertion_helpers_hide_their_own_frames(pytester):
     text = result.stdout.str()
     assert "assert_pose_near(trajectory, x=30, tol=0.5)" in text
     assert "testing.py" not in text  # the helper's own lines are not shown
+
+
+def test_a_misspelt_expect_block_fails_instead_of_dropping_out(pytester):
+    folder = pytester.mkdir("scen")
+    (folder / "typo.toml").write_text("[[commands]]\npower = [1, 1, 1, 1]\nduration = 1\n\n[[expct]]\nx = 999\n")
+    result = pytester.runpytest("-p", "no:cacheprovider", "--scenarios", "scen")
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*typo.toml: scenario does not validate:*", "*expct: unknown key; did you mean 'expect'?*"])
+
+
+def test_a_program_that_crashes_fails_its_item_without_expectations(pytester):
+    folder = pytester.mkdir("scen")
+    (folder / "crash.py").write_text("class Crash:\n    def loop(self, robot):\n        raise RuntimeError('boom')\n")
+    (folder / "crash.toml").write_text('duration = 0.5\n[program]\nfile = "crash.py"\n')
+    result = pytester.runpytest("-p", "no:cacheprovider", "--scenarios", "scen")
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*crash.toml: Crash (crash.py) raised RuntimeError*", "*raise RuntimeError('boom')*"])
