@@ -118,8 +118,9 @@ class Controller:
         Moves on to the next command when the current one is over; zero powers after the
         timeline.
         """
-        while not self.finished:
-            command = self.commands[self._index]
+        commands = self.commands
+        while self._index < len(commands):  # `not self.finished`, inlined: every control tick
+            command = commands[self._index]
             if self._started < 0:
                 self._start(command, tick, pose)
             error = self._error(self._target, pose) if isinstance(command, GotoCommand) else None
@@ -131,7 +132,7 @@ class Controller:
                     self._start_time + self._lengths[self._index] if timed_out else tick / self.control_hz
                 )
                 self._index += 1
-                if not self.finished:
+                if self._index < len(commands):
                     self._end_tick = whole_steps(self._start_time + self._lengths[self._index], self.control_hz)
                 continue
             self.powers = self._powers(command, pose, twist, error)
@@ -171,6 +172,22 @@ class Controller:
         return (index, start, tick, status, target, math.hypot(error[0], error[1]), error[2])
 
     def _powers(self, command: Command, pose, twist, error) -> tuple[float, ...]:
+        if error is None:
+            return self._open_loop_powers(command, pose)
+        # Only a goto has an error: it goes straight here, past the three type tests
+        # (every control tick of a goto timeline, see sandbox.bench).
+        ex, ey, eh = error
+        vmax, _, wmax = self._free_twist
+        vx, vy = K_P * ex - K_D * twist[0], K_P * ey - K_D * twist[1]
+        cap = command.max_speed
+        if cap is not None and math.hypot(vx, vy) > cap:
+            scale = cap / math.hypot(vx, vy)  # the same direction, slower
+            vx, vy = vx * scale, vy * scale
+        turn = (K_P * eh - K_D * twist[2]) / wmax
+        return self._mixed(vx / vmax, vy / vmax, turn)
+
+    def _open_loop_powers(self, command: Command, pose) -> tuple[float, ...]:
+        """Powers for a power, wait or drive command (no target, so no error)."""
         if isinstance(command, PowerCommand):
             return tuple(min(1.0, max(-1.0, float(p))) for p in command.powers)
         if isinstance(command, WaitCommand):
@@ -181,15 +198,7 @@ class Controller:
                 # The stick asks for field-frame motion; the wheels need it in the robot frame.
                 forward, strafe = rotate_field_to_robot(pose[2], forward, strafe)
             return self._mixed(forward, strafe, command.turn)
-        ex, ey, eh = error
-        vmax, _, wmax = self._free_twist
-        vx, vy = K_P * ex - K_D * twist[0], K_P * ey - K_D * twist[1]
-        cap = command.max_speed
-        if cap is not None and math.hypot(vx, vy) > cap:
-            scale = cap / math.hypot(vx, vy)  # the same direction, slower
-            vx, vy = vx * scale, vy * scale
-        turn = (K_P * eh - K_D * twist[2]) / wmax
-        return self._mixed(vx / vmax, vy / vmax, turn)
+        raise TypeError(f"not a timeline command: {command!r}")
 
     def _mixed(self, forward: float, strafe: float, turn: float) -> tuple[float, ...]:
         (a0, b0, c0), (a1, b1, c1), (a2, b2, c2), (a3, b3, c3) = self._mix

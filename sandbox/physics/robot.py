@@ -308,21 +308,38 @@ class Drivetrain:
         """
         a, cap, blocks = self._a, self._cap, self._block_inverses
         bound = [1.0 if t > cap else -1.0 if t < -cap else 0.0 for t in tau_free]
+        # The dot products are plain loops adding from 0.0 in index order, not sum() over a
+        # generator: the same additions to the same bits, at half the cost; this runs on
+        # every step a wheel slips, in the hot loop (see sandbox.bench).
         for _ in range(_ACTIVE_SET_PASSES):
             tau = [b * cap for b in bound]
             free = [i for i in range(4) if bound[i] == 0.0]
             if free:
-                inverse = blocks[sum(1 << i for i in free)]
-                reduced = [rhs[i] - sum(a[i][j] * tau[j] for j in range(4) if bound[j]) for i in free]
-                for row, i in zip(inverse, free):
-                    tau[i] = sum(v * r for v, r in zip(row, reduced))
+                held = [j for j in range(4) if bound[j]]
+                reduced = []
+                for i in free:
+                    row, total = a[i], 0.0
+                    for j in held:
+                        total += row[j] * tau[j]
+                    reduced.append(rhs[i] - total)
+                mask = 0
+                for i in free:
+                    mask |= 1 << i
+                for row, i in zip(blocks[mask], free):
+                    total = 0.0
+                    for v, r in zip(row, reduced):
+                        total += v * r
+                    tau[i] = total
             changed = False
             for i in range(4):
                 if bound[i] == 0.0:
                     if tau[i] > cap or tau[i] < -cap:
                         bound[i] = 1.0 if tau[i] > 0.0 else -1.0
                         changed = True
-                elif (rhs[i] - sum(a[i][j] * tau[j] for j in range(4))) * bound[i] < 0.0:
+                    continue
+                row = a[i]
+                total = 0.0 + row[0] * tau[0] + row[1] * tau[1] + row[2] * tau[2] + row[3] * tau[3]
+                if (rhs[i] - total) * bound[i] < 0.0:
                     bound[i] = 0.0
                     changed = True
             if not changed:
