@@ -82,8 +82,16 @@ def test_frames_arrive_and_holding_w_for_a_second_drives_forward_in_the_robot_fr
         for (let i = 0; i < d.length; i += 4099) { lo = Math.min(lo, d[i]); hi = Math.max(hi, d[i]); } return hi - lo; })()""")
     assert spread > 100
 
+    changes = lambda: thread.call(lambda: len(thread.server.run.recorder.changes))  # noqa: E731
+
     def hold_w():
+        before = changes()
         page.keyboard.down("w")
+        # Count the second from the tick the program first reads W, not from the key event:
+        # the key-down and the key-up each take their own time to arrive.
+        deadline = time.monotonic() + 10
+        while changes() == before and time.monotonic() < deadline:
+            time.sleep(0.005)
         hold_for(thread, 1.0)
         page.keyboard.up("w")
         hold_for(thread, 0.3)
