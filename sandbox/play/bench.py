@@ -14,7 +14,7 @@ import os
 import statistics
 import time
 
-from sandbox.play.browser import find_chromium, launch
+from sandbox.play.browser import find_chromium, launch, wait_until
 from sandbox.play.live import LiveRun
 from sandbox.play.server import PlayServer, ServerThread
 from sandbox.programs import GamepadState
@@ -45,7 +45,7 @@ def play_benchmark(seconds: float = 6.0, scenario: str = DEFAULT_SCENARIO, *, dr
         try:
             page = browser.new_page(viewport={"width": 1700, "height": 1000})
             page.goto(url)
-            page.wait_for_function("window.sandboxPlay && window.sandboxPlay.frames >= 10", timeout=20000)
+            wait_until(page, "window.sandboxPlay && window.sandboxPlay.frames >= 10", timeout=20)
             page.evaluate("window.sandboxPlay.latencies.length = 0")
             frames0, drawn0, spent0 = page.evaluate("window.sandboxPlay.frames"), server._frame_seq, server.frame_seconds
             sim0, start = run.time, time.perf_counter()

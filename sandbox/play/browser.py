@@ -30,3 +30,20 @@ def launch(playwright, executable: str | None = None):
     if path is None:
         raise RuntimeError("no Chromium found (install Debian's `chromium` or set SANDBOX_CHROMIUM)")
     return playwright.chromium.launch(executable_path=path, args=list(CHROMIUM_ARGS))
+
+
+def wait_until(page, expression: str, timeout: float = 30.0, poll: float = 0.02):
+    """Poll the page until the JavaScript `expression` is truthy; its value, or TimeoutError
+    after `timeout` seconds. Playwright's own ``wait_for_function`` compiles the expression
+    inside the page, which the page's Content-Security-Policy (no eval) forbids;
+    ``page.evaluate`` goes through the DevTools protocol instead."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while True:
+        value = page.evaluate(expression)
+        if value:
+            return value
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"the page never had {expression} within {timeout:g} s")
+        time.sleep(poll)

@@ -235,10 +235,10 @@ class PlayServer:
             response.headers["Cache-Control"] = "no-store"
             response.headers["Referrer-Policy"] = "no-referrer"
             response.headers["X-Content-Type-Options"] = "nosniff"
-            # No other site may frame the page or take its scripts; eval stays allowed so
-            # that browser-automation tools (Playwright's wait_for_function) work on it.
+            # No other site may frame the page or take its scripts, and nothing evaluates
+            # strings as code (the tests poll through the DevTools protocol instead).
             response.headers["Content-Security-Policy"] = (
-                "default-src 'self'; script-src 'self' 'unsafe-eval'; img-src 'self' blob: data:; "
+                "default-src 'self'; script-src 'self'; img-src 'self' blob: data:; "
                 "connect-src 'self'; frame-ancestors 'none'")
         return response
 

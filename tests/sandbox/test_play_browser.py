@@ -8,7 +8,7 @@ import time
 import pytest
 
 from sandbox.play import LiveRun, PlayServer, ServerThread
-from sandbox.play.browser import find_chromium, launch
+from sandbox.play.browser import find_chromium, launch, wait_until
 from sandbox.scenario import load_scenario
 
 CHROMIUM = find_chromium()
@@ -47,7 +47,7 @@ def open_page(browser, url, init_script=None):
     if init_script:
         page.add_init_script(init_script)
     page.goto(url)
-    page.wait_for_function("window.sandboxPlay && window.sandboxPlay.frames >= 3", timeout=60000)
+    wait_until(page, "window.sandboxPlay && window.sandboxPlay.frames >= 3", timeout=60)
     return page
 
 
@@ -146,17 +146,17 @@ def test_pause_stops_simulated_time_and_start_resumes_it(browser, live):
     thread, url = live
     page = open_page(browser, url)
     page.click("#startpause")
-    page.wait_for_function("window.sandboxPlay.header && !window.sandboxPlay.header.running")
+    wait_until(page, "window.sandboxPlay.header && !window.sandboxPlay.header.running")
     paused_at, ticks = thread.call(lambda: (thread.server.run.time, thread.server.run.ticks))
     time.sleep(0.5)
     assert thread.call(lambda: thread.server.run.time) == paused_at
     assert page.locator("#state").inner_text() == "paused"
     page.keyboard.press("n")  # one control tick
-    page.wait_for_function(f"window.sandboxPlay.header.t > {paused_at}")
+    wait_until(page, f"window.sandboxPlay.header.t > {paused_at}")
     assert thread.call(lambda: thread.server.run.ticks) == ticks + 1
     assert page.evaluate("window.sandboxPlay.header.tick") == ticks + 1
     page.keyboard.press(" ")
-    page.wait_for_function("window.sandboxPlay.header.running")
+    wait_until(page, "window.sandboxPlay.header.running")
     hold_for(thread, 0.3)  # simulated time moves again
     assert thread.call(lambda: thread.server.run.time) >= paused_at + 0.3
     page.close()
@@ -173,7 +173,7 @@ def test_a_second_tab_only_watches_and_garbage_from_a_script_leaves_the_server_r
         ws.onopen = () => { ws.send('{{{'); ws.send(JSON.stringify({type: 'pad', pad: 1, seq: 1, state: {a: 'yes'}}));
           ws.send('x'.repeat(100000)); ws.send(new Uint8Array(64)); }; })()""")
     frames = first.evaluate("window.sandboxPlay.frames")
-    first.wait_for_function(f"window.sandboxPlay.frames > {frames + 10}")
+    wait_until(first, f"window.sandboxPlay.frames > {frames + 10}")
     assert first.evaluate("window.sandboxPlay.role") == "controller"
     second.close()
     first.close()
@@ -200,7 +200,7 @@ def test_a_drive_saved_with_ctrl_s_replays_with_sandbox_run_to_the_same_end_pose
     time.sleep(0.4)
     page.evaluate("window.__pad.axes = [0, 0, 0, 0]; window.__pad.buttons[0] = {pressed: false, value: 0}")
     page.keyboard.press("Control+s")
-    page.wait_for_function("window.sandboxPlay.saved", timeout=15000)
+    wait_until(page, "window.sandboxPlay.saved", timeout=15)
     saved = page.evaluate("window.sandboxPlay.saved")
     assert "sandbox run" in page.locator("#saved").inner_text()
     live_rows = thread.call(lambda: thread.server.run.sim.trajectory())

@@ -74,6 +74,9 @@ def test_http_needs_the_token_and_the_page_carries_it_to_its_assets(tmp_path):
         async with http.get(url) as r:
             page = await r.text()
             statuses["page"] = r.status
+            # Scripts only from the page's own files: nothing inline, nothing evaluated.
+            assert "script-src 'self';" in r.headers["Content-Security-Policy"]
+            assert "unsafe" not in r.headers["Content-Security-Policy"]
         async with http.get(base + f"/static/play.js?token={server.token}") as r:
             statuses["asset"] = r.status
             assert r.headers["Content-Type"].startswith("text/javascript")
