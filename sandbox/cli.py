@@ -309,7 +309,7 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}" + ("" if n == 1 else "s")
 
 
-def format_final(config: ScenarioConfig, final: dict[str, Any]) -> str:
+def format_final(config: ScenarioConfig, final: dict[str, Any], *, crashed: bool = False) -> str:
     u = config.units
     n = {k: decimals(v, 3) for k, v in final.items() if k != "still"}
     line = (
@@ -320,7 +320,8 @@ def format_final(config: ScenarioConfig, final: dict[str, Any]) -> str:
     if final.get("still", True):
         return line
     # "end" is where the run stopped, not where the robot came to rest: say so.
-    hint = " after settling" if config.settle else "; settle = true runs on until it stops"
+    # A program that crashed stopped the run: settling would not be the advice.
+    hint = "" if crashed else " after settling" if config.settle else "; settle = true runs on until it stops"
     moving = f"still moving at {n['speed']} {u.length}/s"
     if abs(u.angle_to_si(final["omega"])) >= STILL_RATE:  # a robot turning on the spot is moving too
         moving += f" and turning at {decimals(abs(final['omega']), 3)} {u.angle}/s"
@@ -370,7 +371,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         trajectory, results, problems, written = _run_into(out, config, args)
 
     name = _printable(config.name)
-    print(f"{name}: {format_final(config, final_state(trajectory))}")
+    print(f"{name}: {format_final(config, final_state(trajectory), crashed=trajectory.error is not None)}")
     _warn_outcomes(name, trajectory)
     failed = [r for r in results if not r.passed]
     if results and (failed or not args.quiet):

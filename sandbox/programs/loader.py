@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from sandbox.assets import assets_dir
-from sandbox.programs.runner import program_kind
+from sandbox.programs.runner import _user_frames, program_kind
 from sandbox.programs.timelimit import TickTimeout, WallTimeLimit
 
 IMPORT_TIMEOUT = 10.0
@@ -132,8 +132,12 @@ def instantiate(cls: type, params: Mapping[str, Any], path: str | Path) -> Any:
         if isinstance(exc, KeyboardInterrupt):
             raise
         given = ", ".join(f"{k}={v!r}" for k, v in params.items())
-        raise ProgramLoadError(f"{path}: program.params: {cls.__name__}({given}) raised "
-                               f"{type(exc).__name__}: {exc}") from None
+        # With no params the constructor itself is at fault: name the program, and where.
+        frames = _user_frames(exc)
+        where = f" (at {Path(frames[-1].filename).name}:{frames[-1].lineno})" if frames else ""
+        key = "program.params" if params else "program"
+        raise ProgramLoadError(f"{path}: {key}: {cls.__name__}({given}) raised "
+                               f"{type(exc).__name__}: {exc}{where}") from None
 
 
 def resolve_program(spec, source: str) -> tuple[type, Path]:

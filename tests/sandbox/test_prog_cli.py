@@ -194,3 +194,33 @@ def test_a_nan_the_program_sets_in_telemetry_keeps_summary_json_strict(tmp_path)
     text = (tmp_path / "out" / "summary.json").read_text()
     summary = json.loads(text, parse_constant=lambda token: pytest.fail(f"summary.json holds bare {token}"))
     assert summary["telemetry"] == {"n": "nan", "big": "-inf"}
+
+
+def test_a_constructor_that_refuses_its_params_or_fails_by_itself_is_one_line(tmp_path, capsys):
+    _write(tmp_path, "ctor.py", """
+        class Picky:
+            def __init__(self, power=0.5):
+                if not 0 < power <= 1:
+                    raise ValueError(f"power must be in (0, 1], got {power}")
+
+            def loop(self, robot):
+                pass
+        """)
+    _write(tmp_path, "a.toml", 'duration = 0.1\n[program]\nfile = "ctor.py"\nparams = { power = 2 }\n')
+    assert main(["run", str(tmp_path / "a.toml"), "--no-video", "--quiet", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (f"{tmp_path / 'a.toml'}: program.params: Picky(power=2) raised ValueError: "
+                   "power must be in (0, 1], got 2 (at ctor.py:5)")
+    _write(tmp_path, "broken.py", """
+        class Broken:
+            def __init__(self):
+                self.gain = 1 / 0
+
+            def loop(self, robot):
+                pass
+        """)
+    _write(tmp_path, "b.toml", 'duration = 0.1\n[program]\nfile = "broken.py"\n')
+    assert main(["run", str(tmp_path / "b.toml"), "--no-video", "--quiet", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    # No params: the constructor itself is at fault, named with its line.
+    assert err == f"{tmp_path / 'b.toml'}: program: Broken() raised ZeroDivisionError: division by zero (at broken.py:4)"

@@ -392,3 +392,6 @@ def test_the_line_says_a_robot_turning_on_the_spot_is_still_moving():
              "speed": 0.0, "still": False}
     line = format_final(ScenarioConfig(), final)
     assert line.endswith("; still moving at 0 in/s and turning at 26.8 deg/s; settle = true runs on until it stops")
+
+    crashed = format_final(ScenarioConfig(), final, crashed=True)
+    assert crashed.endswith("; still moving at 0 in/s and turning at 26.8 deg/s")  # no settle advice after a crash
