@@ -23,6 +23,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from kinematics.angles import wrap_angle
 from sandbox.config import INCH, ScenarioConfig, Units
 from sandbox.numbers import significant
 from sandbox.scenario import load_scenario
@@ -109,7 +110,6 @@ def assert_pose_near(
     if heading_tol is None:
         heading_tol = units.angle_from_si(math.radians(2.0))
     measured = (units.length_from_si(pose_si[0]), units.length_from_si(pose_si[1]), units.angle_from_si(pose_si[2]))
-    full_turn = units.angle_from_si(2 * math.pi)
     lines = []
     for label, want, got, tl, unit, angular in (
         ("x", x, measured[0], tol, units.length, False),
@@ -120,7 +120,7 @@ def assert_pose_near(
             continue
         err = got - want
         if angular:
-            err = (err + full_turn / 2) % full_turn - full_turn / 2
+            err = units.angle_from_si(wrap_angle(units.angle_to_si(err)))  # one wrapping rule, as [[expect]]
         if not abs(err) <= tl:
             lines.append(
                 f"  {label}: expected {significant(want)} {unit}, got {significant(got)} {unit} "
