@@ -181,10 +181,15 @@ class FfmpegPipe:
             self._proc.kill()
         with contextlib.suppress(BrokenPipeError, OSError, ValueError):
             self._proc.stdin.close()
-        # The writer is draining now; the sentinel lets it return.
-        with contextlib.suppress(queue.Full):
-            self._queue.put(None, timeout=5)
-        self._thread.join(timeout=5)
+        # The writer is draining now; the sentinel lets it return. A Ctrl-C that landed
+        # inside the queue's own lock handling (the producer blocked in `put`) can leave its
+        # mutex held, and `put` takes the mutex with no timeout: so only when it is free.
+        # The writer is a daemon thread, so one left blocked ends with the process.
+        if self._queue.mutex.acquire(timeout=1):
+            self._queue.mutex.release()
+            with contextlib.suppress(queue.Full):
+                self._queue.put(None, timeout=5)
+            self._thread.join(timeout=5)
         with contextlib.suppress(subprocess.TimeoutExpired):
             self._proc.wait(timeout=5)
 

@@ -230,3 +230,19 @@ def test_a_video_or_gif_path_with_another_extension_is_refused(tmp_path):
     with pytest.raises(ValueError, match=r"GIF path must end in \.gif, got '.*x\.mp4'"):
         export_gif(traj, tmp_path / "x.mp4")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_abort_returns_when_ctrl_c_left_the_frame_queue_locked(tmp_path):
+    """A Ctrl-C inside Queue.put's lock handling can leave the queue's mutex held; abort
+    must still kill ffmpeg and return instead of waiting on that mutex for ever."""
+    import threading
+
+    from sandbox.render.export import FfmpegPipe, ffmpeg_exe, x264_args
+
+    pipe = FfmpegPipe(ffmpeg_exe(), x264_args(64, 64, 30, tmp_path / "x.mp4"), (64, 64, 3))
+    pipe._queue.mutex.acquire()  # as the interrupted producer would have left it
+    done = threading.Event()
+    threading.Thread(target=lambda: (pipe.abort(), done.set()), daemon=True).start()
+    assert done.wait(20), "abort waited on the locked queue"
+    assert pipe._proc.poll() is not None  # ffmpeg is gone
+    pipe.close()
